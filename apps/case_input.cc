@@ -1,0 +1,170 @@
+#include "case_input.h"
+
+#include <sphcast/common/input_error.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <fstream>
+#include <sstream>
+
+#if __has_include("sph_parameters.h")
+#  include "sph_parameters.h"
+#  define SPHCAST_HAVE_SPH_PARAMETERS
+#endif
+#if __has_include("heat_parameters.h")
+#  include "heat_parameters.h"
+#  define SPHCAST_HAVE_HEAT_PARAMETERS
+#endif
+#if __has_include(<sphcast/fem/mould_settings.h>)
+#  include <sphcast/fem/mould_settings.h>
+#  define SPHCAST_HAVE_MOULD_PARAMETERS
+#endif
+
+namespace sphcast
+{
+  namespace
+  {
+    /// deal.II's exception text without its banner, on one line.
+    std::string
+    plain_message(const dealii::ExceptionBase &e)
+    {
+      std::ostringstream info;
+      e.print_info(info);
+      std::string s, word;
+      std::istringstream words(info.str());
+      while (words >> word)
+        s += (s.empty() ? "" : " ") + word;
+      return s;
+    }
+
+    bool
+    ends_with(const std::string &s, const std::string &suffix)
+    {
+      return s.size() >= suffix.size() &&
+             s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+    }
+  } // namespace
+
+  void
+  declare_case_parameters(dealii::ParameterHandler &prm, const CaseKind kind)
+  {
+    using dealii::Patterns::Anything;
+    using dealii::Patterns::Double;
+    using dealii::Patterns::Integer;
+    prm.declare_entry("Dimension",
+                      "2",
+                      Integer(2, 3),
+                      "Space dimension of the scene [-]: 2 for a planar "
+                      "scene (per metre of depth), 3 otherwise.");
+    prm.declare_entry("Case name",
+                      "case",
+                      Anything(),
+                      "Name of the case, used in summary.json and as the "
+                      "default output directory results/<Case name>.");
+
+    prm.enter_subsection("Time");
+    prm.declare_entry("End time",
+                      "1.0",
+                      Double(0.),
+                      "Simulated time at which the run stops [s].");
+    prm.declare_entry("Time step",
+                      "0.01",
+                      Double(0.),
+                      kind == CaseKind::mould ?
+                        "Time step of the mould solver [s] (the largest "
+                        "step, for adaptive schemes)." :
+                        "Largest time step [s]: SPH steps are adaptive "
+                        "below it; the mould and the coupling advance by "
+                        "this step.");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    prm.declare_entry("Directory",
+                      "",
+                      Anything(),
+                      "Output directory; empty means results/<Case name>. "
+                      "The command-line option --output overrides it.");
+    prm.declare_entry("Interval",
+                      "0.05",
+                      Double(0.),
+                      "Simulated time between two field outputs for "
+                      "ParaView [s]; 0 writes only the first and last.");
+    prm.declare_entry("Probe interval",
+                      "0.0",
+                      Double(0.),
+                      "Simulated time between two rows of the probe and "
+                      "ledger CSV series [s]; 0 writes every step.");
+    prm.leave_subsection();
+
+#ifdef SPHCAST_HAVE_SPH_PARAMETERS
+    if (kind == CaseKind::run)
+      declare_sph_parameters(prm);
+#endif
+#ifdef SPHCAST_HAVE_HEAT_PARAMETERS
+    if (kind == CaseKind::run)
+      declare_heat_parameters(prm);
+#endif
+#ifdef SPHCAST_HAVE_MOULD_PARAMETERS
+    fem::declare_mould_parameters(prm, kind == CaseKind::mould);
+#endif
+  }
+
+  void
+  read_case_file(dealii::ParameterHandler &prm,
+                 const std::string        &file,
+                 const CommandLine        &command_line)
+  {
+    {
+      std::ifstream probe(file);
+      if (!probe)
+        throw InputError(file,
+                         "",
+                         "cannot be opened for reading",
+                         "an existing, readable .prm or .json file");
+    }
+    try
+      {
+        if (ends_with(file, ".json"))
+          {
+            std::ifstream in(file);
+            prm.parse_input_from_json(in);
+          }
+        else
+          prm.parse_input(file, "", false, false);
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        throw InputError(file, "", plain_message(e));
+      }
+    catch (const std::exception &e)
+      {
+        throw InputError(file, "", e.what());
+      }
+
+    for (const auto &[path, value] : command_line.overrides)
+      {
+        std::vector<std::string> parts;
+        std::string              part;
+        std::istringstream       in(path);
+        while (std::getline(in, part, '/'))
+          parts.push_back(part);
+        unsigned int entered = 0;
+        try
+          {
+            for (; entered + 1 < parts.size(); ++entered)
+              prm.enter_subsection(parts[entered]);
+            prm.set(parts.back(), value);
+          }
+        catch (const dealii::ExceptionBase &e)
+          {
+            for (; entered > 0; --entered)
+              prm.leave_subsection();
+            throw InputError("command line",
+                             "--set " + path + "=" + value,
+                             plain_message(e));
+          }
+        for (; entered > 0; --entered)
+          prm.leave_subsection();
+      }
+  }
+} // namespace sphcast

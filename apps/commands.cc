@@ -1,0 +1,97 @@
+#include "commands.h"
+
+#include "case_input.h"
+
+#include <sphcast/common/input_error.h>
+
+#include <iostream>
+
+#if __has_include("mould_command.h")
+#  include "mould_command.h"
+#  define SPHCAST_HAVE_MOULD_COMMAND
+#endif
+
+namespace sphcast
+{
+  namespace
+  {
+    const char *const usage = R"(sphcast: SPH casting simulation (melt flow, solidification, mould conduction)
+
+Usage:
+  sphcast run CASE.prm [options]       a scene: SPH melt, with mould FEM and
+                                       coupling when the case has a mould
+  sphcast mould CASE.prm [options]     stand-alone mould thermal analysis
+  sphcast verify [NAME...] [options]   verification suite: table + verify.json,
+                                       exit status 1 if any check fails
+  sphcast bench [NAME...] [options]    speed against error (CSV, JSON, PNG)
+  sphcast params [run|mould]           every parameter: documentation, unit,
+                                       default, allowed range
+  sphcast --help | --version
+
+Options:
+  --set "Section/Name=value"   override a parameter of CASE.prm (repeatable)
+  --threads N                  threads for SPH loops and deal.II tasks
+  --output DIR                 output directory (default: Output/Directory,
+                               else results/<Case name>)
+  --restart DIR                continue the run checkpointed in DIR
+  --quick                      short variants of verify and bench
+
+Exit status: 0 success, 1 failed run or verification, 2 bad input.
+Cases: input/*.prm. Outputs: summary.json, log.txt, parameters.prm, *.csv,
+ParaView series (*.pvd) in the output directory.
+)";
+  } // namespace
+
+  int
+  run_params_command(const CommandLine &command_line)
+  {
+    const std::string which =
+      command_line.arguments.empty() ? "run" : command_line.arguments[0];
+    if (which != "run" && which != "mould")
+      throw InputError("command line",
+                       "params " + which,
+                       "unknown parameter set",
+                       "run, mould");
+    dealii::ParameterHandler prm;
+    declare_case_parameters(prm,
+                            which == "run" ? CaseKind::run : CaseKind::mould);
+    prm.print_parameters(std::cout, dealii::ParameterHandler::Text);
+    return 0;
+  }
+
+  int
+  run_command(const CommandLine &command_line)
+  {
+    const std::string &c = command_line.command;
+    if (c == "help")
+      {
+        std::cout << usage;
+        return 0;
+      }
+    if (c == "version")
+      {
+        std::cout << "sphcast " << SPHCAST_VERSION << '\n';
+        return 0;
+      }
+    if (c == "params")
+      return run_params_command(command_line);
+    if (c == "run")
+      return run_scene_command(command_line);
+    if (c == "mould")
+      {
+#ifdef SPHCAST_HAVE_MOULD_COMMAND
+        return run_mould_command(command_line);
+#else
+        throw std::runtime_error("this build has no mould solver");
+#endif
+      }
+    if (c == "verify")
+      return run_verify_command(command_line);
+    if (c == "bench")
+      return run_bench_command(command_line);
+    throw InputError("command line",
+                     c,
+                     "unknown sub-command",
+                     "run, mould, verify, bench, params, --help, --version");
+  }
+} // namespace sphcast

@@ -1,0 +1,63 @@
+# Every dependency comes from a Debian package; a missing one stops the
+# configuration with the package to install.
+
+find_package(Eigen3 3.3 QUIET NO_MODULE)
+if(NOT Eigen3_FOUND)
+  message(FATAL_ERROR "sphcast needs Eigen 3 (Debian: apt-get install libeigen3-dev).")
+endif()
+
+find_package(GTest QUIET)
+if(NOT GTest_FOUND)
+  message(FATAL_ERROR "sphcast's tests need GoogleTest (Debian: apt-get install libgtest-dev).")
+endif()
+
+find_package(OpenMP QUIET COMPONENTS CXX)
+if(NOT OpenMP_CXX_FOUND)
+  message(FATAL_ERROR "sphcast needs OpenMP (part of g++; Debian: apt-get install g++).")
+endif()
+
+foreach(_feature PETSC P4EST SUNDIALS HDF5 MPI)
+  if(NOT DEAL_II_WITH_${_feature})
+    message(FATAL_ERROR
+      "deal.II at ${DEAL_II_PATH} was built without ${_feature}; "
+      "sphcast needs Debian's libdeal.ii-dev, which has it.")
+  endif()
+endforeach()
+
+find_program(SPHCAST_MPIEXEC NAMES mpirun mpiexec)
+
+# Flags for the deal.II-free SPH code: it is the hot loop of every run.
+function(sphcast_sph_flags target)
+  target_compile_options(${target} PRIVATE -O3 -Wall -Wextra)
+  if(SPHCAST_NATIVE)
+    target_compile_options(${target} PRIVATE -march=native)
+  endif()
+endfunction()
+
+# deal.II's own DEAL_II_SETUP_TARGET uses the plain target_link_libraries
+# signature, which CMake forbids mixing with PRIVATE/PUBLIC on one target; this
+# does the same set-up with keywords. Flags stay PRIVATE, so the deal.II-free
+# targets that link a deal.II library do not inherit them; only the link
+# interface is PUBLIC.
+function(sphcast_dealii_target target)
+  if(CMAKE_BUILD_TYPE MATCHES "Debug")
+    set(_build DEBUG)
+  else()
+    set(_build RELEASE)
+  endif()
+  target_include_directories(${target} SYSTEM PRIVATE ${DEAL_II_INCLUDE_DIRS})
+  set(_flags "${DEAL_II_CXX_FLAGS} ${DEAL_II_CXX_FLAGS_${_build}}")
+  separate_arguments(_flags)
+  target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${_flags}>)
+  target_compile_definitions(${target} PRIVATE
+    ${DEAL_II_USER_DEFINITIONS} ${DEAL_II_USER_DEFINITIONS_${_build}})
+  set_property(TARGET ${target} APPEND_STRING PROPERTY
+    LINK_FLAGS " ${DEAL_II_LINKER_FLAGS} ${DEAL_II_LINKER_FLAGS_${_build}}")
+  target_link_libraries(${target} PUBLIC ${DEAL_II_TARGET_${_build}})
+endfunction()
+
+# The fem facade passes MPI communicators, so its users need MPI's headers.
+find_package(MPI QUIET COMPONENTS CXX)
+if(NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "sphcast needs MPI (Debian: apt-get install libopenmpi-dev openmpi-bin).")
+endif()

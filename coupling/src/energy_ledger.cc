@@ -1,0 +1,59 @@
+#include <sphcast/coupling/energy_ledger.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace sphcast
+{
+  namespace coupling
+  {
+    namespace
+    {
+      /// Relative imbalance; scaled by the larger exchange, since either
+      /// side alone may be nearly zero (a mould that only conducts outwards).
+      double
+      imbalance(const double d_melt, const double d_mould, const double q_out)
+      {
+        const double scale =
+          std::max({std::abs(d_melt), std::abs(d_mould), std::abs(q_out)});
+        if (scale == 0.)
+          return 0.;
+        return std::abs(d_melt + d_mould + q_out) / scale;
+      }
+    } // namespace
+
+    void
+    EnergyLedger::start(const double melt_energy, const double mould_energy)
+    {
+      melt_start = melt_now = melt_energy;
+      mould_start = mould_now = mould_energy;
+      total_outer_loss        = 0.;
+      max_step_error          = 0.;
+      steps                   = 0;
+    }
+
+    double
+    EnergyLedger::record(const double melt_energy,
+                         const double mould_energy,
+                         const double outer_heat_loss)
+    {
+      const double e = imbalance(melt_energy - melt_now,
+                                 mould_energy - mould_now,
+                                 outer_heat_loss);
+      melt_now  = melt_energy;
+      mould_now = mould_energy;
+      total_outer_loss += outer_heat_loss;
+      max_step_error = std::max(max_step_error, std::isfinite(e) ? e : INFINITY);
+      ++steps;
+      return e;
+    }
+
+    double
+    EnergyLedger::run_relative_error() const
+    {
+      return imbalance(melt_now - melt_start,
+                       mould_now - mould_start,
+                       total_outer_loss);
+    }
+  } // namespace coupling
+} // namespace sphcast

@@ -1,0 +1,53 @@
+# GoogleTest suites under ctest, one executable per module; every TEST is its
+# own ctest entry. MPI suites run under `mpirun -np 2`.
+include(GoogleTest)
+
+set(SPHCAST_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMP_NUM_THREADS=1")
+
+# sphcast_add_gtest(NAME DIR LIBS... [DEALII] [MPI_RANKS n])
+function(sphcast_add_gtest name dir)
+  cmake_parse_arguments(ARG "DEALII" "MPI_RANKS" "LIBS" ${ARGN})
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cc)
+  if(NOT _sources)
+    return()
+  endif()
+  foreach(_lib ${ARG_LIBS})
+    if(NOT TARGET ${_lib})
+      message(STATUS "${name}: ${_lib} is not built, skipping")
+      return()
+    endif()
+  endforeach()
+  if(ARG_DEALII)
+    list(APPEND _sources ${CMAKE_CURRENT_SOURCE_DIR}/support/mpi_gtest_main.cc)
+    add_executable(${name} ${_sources})
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest)
+    sphcast_dealii_target(${name})
+  else()
+    add_executable(${name} ${_sources})
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+    sphcast_sph_flags(${name})
+  endif()
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE
+    SPHCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    SPHCAST_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    SPHCAST_EXECUTABLE="$<$<TARGET_EXISTS:sphcast>:$<TARGET_FILE:sphcast>>"
+    SPHCAST_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+  if(ARG_MPI_RANKS)
+    add_test(NAME ${name}
+             COMMAND ${SPHCAST_MPIEXEC} -np ${ARG_MPI_RANKS} --oversubscribe $<TARGET_FILE:${name}>)
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${SPHCAST_TEST_ENV}" PROCESSORS ${ARG_MPI_RANKS})
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT "${SPHCAST_TEST_ENV}")
+  endif()
+endfunction()
+
+sphcast_add_gtest(sphcast_sph_tests sph LIBS sphcast_sph)
+sphcast_add_gtest(sphcast_fem_tests fem DEALII LIBS sphcast_fem sphcast_common)
+sphcast_add_gtest(sphcast_fem_mpi_tests fem_mpi DEALII MPI_RANKS 2 LIBS sphcast_fem sphcast_common)
+sphcast_add_gtest(sphcast_coupling_tests coupling DEALII LIBS sphcast_coupling)
+sphcast_add_gtest(sphcast_app_tests app DEALII LIBS sphcast_app)
+if(TARGET sphcast_app_tests)
+  add_dependencies(sphcast_app_tests sphcast)
+endif()

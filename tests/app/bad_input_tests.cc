@@ -1,0 +1,120 @@
+// Bad input gets one clear message naming the file, the parameter and what
+// is allowed, exit status 2, and nothing written.
+#include <command_runner.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+using namespace sphcast::testing;
+
+namespace
+{
+  /// The files in @p dir other than the case files a test wrote itself.
+  bool
+  nothing_written(const std::string &dir)
+  {
+    for (const auto &e : std::filesystem::directory_iterator(dir))
+      {
+        const auto ext = e.path().extension().string();
+        if (ext != ".prm" && ext != ".json" && ext != ".msh" && ext != ".txt")
+          return false;
+      }
+    return !std::filesystem::exists(dir + "/results");
+  }
+
+  /// Run `sphcast COMMAND case.prm EXTRA` on @p text; expect a clean
+  /// rejection mentioning every string in @p expected.
+  void
+  expect_rejected(const std::string              &test,
+                  const std::string              &command,
+                  const std::string              &text,
+                  const std::vector<std::string> &expected,
+                  const std::string              &extra = "")
+  {
+    const std::string dir = fresh_directory(test);
+    write_text(dir + "/case.prm", text);
+    const auto r = run_sphcast(command + " case.prm " + extra, dir);
+    EXPECT_EQ(r.exit_status, 2) << r.err;
+    for (const auto &s : expected)
+      EXPECT_NE(r.err.find(s), std::string::npos)
+        << "missing '" << s << "' in: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1)
+      << "not one line: " << r.err;
+    EXPECT_TRUE(nothing_written(dir));
+  }
+} // namespace
+
+TEST(BadInput, UnknownParameterIsRejected)
+{
+  expect_rejected("unknown_parameter",
+                  "run",
+                  "set Dimension = 2\nset Bogus entry = 3\n",
+                  {"case.prm", "Bogus entry"});
+}
+
+TEST(BadInput, UnknownSubsectionIsRejected)
+{
+  expect_rejected("unknown_subsection",
+                  "run",
+                  "subsection Nonsense\n  set End time = 1\nend\n",
+                  {"case.prm", "Nonsense"});
+}
+
+TEST(BadInput, ValueOutOfRangeNamesTheRange)
+{
+  expect_rejected("out_of_range",
+                  "run",
+                  "set Dimension = 4\n",
+                  {"case.prm", "Dimension", "2", "3"});
+}
+
+TEST(BadInput, NegativeTimeStepIsRejected)
+{
+  expect_rejected("negative_time_step",
+                  "run",
+                  "subsection Time\n  set Time step = -0.001\nend\n",
+                  {"case.prm", "Time step", "-0.001"});
+}
+
+TEST(BadInput, OverrideOutOfRangeIsRejected)
+{
+  expect_rejected("override_out_of_range",
+                  "run",
+                  "set Dimension = 2\n",
+                  {"Time/End time", "-1"},
+                  "--set Time/End\\ time=-1");
+}
+
+TEST(BadInput, MalformedOverrideIsRejected)
+{
+  const std::string dir = fresh_directory("malformed_override");
+  write_text(dir + "/case.prm", "set Dimension = 2\n");
+  const auto r = run_sphcast("run case.prm --set Dimension", dir);
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("Section/Name=value"), std::string::npos) << r.err;
+  EXPECT_TRUE(nothing_written(dir));
+}
+
+TEST(BadInput, MissingCaseFileIsRejected)
+{
+  const std::string dir = fresh_directory("missing_case");
+  const auto        r   = run_sphcast("run does_not_exist.prm", dir);
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("does_not_exist.prm"), std::string::npos) << r.err;
+  EXPECT_TRUE(nothing_written(dir));
+}
+
+TEST(BadInput, UnknownOptionAndCommandAreRejected)
+{
+  const std::string dir = fresh_directory("unknown_option");
+  auto              r   = run_sphcast("run x.prm --frobnicate", dir);
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("--frobnicate"), std::string::npos) << r.err;
+  r = run_sphcast("explode", dir);
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("explode"), std::string::npos) << r.err;
+  r = run_sphcast("run x.prm --threads 0", dir);
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("[1, 1024]"), std::string::npos) << r.err;
+  EXPECT_TRUE(nothing_written(dir));
+}

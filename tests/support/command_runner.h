@@ -1,0 +1,71 @@
+#ifndef sphcast_tests_command_runner_h
+#define sphcast_tests_command_runner_h
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace sphcast
+{
+  namespace testing
+  {
+    /// Exit status and output of one `sphcast` invocation.
+    struct CommandResult
+    {
+      int         exit_status = -1;
+      std::string out;
+      std::string err;
+    };
+
+    /// Run `sphcast ARGS` in @p work_dir; capture stdout and stderr.
+    inline CommandResult
+    run_sphcast(const std::string &args, const std::string &work_dir)
+    {
+      std::filesystem::create_directories(work_dir);
+      const std::string out_file = work_dir + "/.stdout";
+      const std::string err_file = work_dir + "/.stderr";
+      const std::string cmd = "cd '" + work_dir + "' && '" SPHCAST_EXECUTABLE
+                              "' " + args + " >'" + out_file + "' 2>'" +
+                              err_file + "' </dev/null";
+      const int     status = std::system(cmd.c_str());
+      CommandResult r;
+      r.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      auto slurp    = [](const std::string &f) {
+        std::ifstream     in(f);
+        std::stringstream s;
+        s << in.rdbuf();
+        return s.str();
+      };
+      r.out = slurp(out_file);
+      r.err = slurp(err_file);
+      std::filesystem::remove(out_file);
+      std::filesystem::remove(err_file);
+      return r;
+    }
+
+    /// A fresh, empty directory for one test.
+    inline std::string
+    fresh_directory(const std::string &name)
+    {
+      const std::string d = std::string(SPHCAST_TEST_OUTPUT_DIR) + "/" + name;
+      std::filesystem::remove_all(d);
+      std::filesystem::create_directories(d);
+      return d;
+    }
+
+    /// Write @p text to @p path.
+    inline void
+    write_text(const std::string &path, const std::string &text)
+    {
+      std::ofstream out(path);
+      out << text;
+    }
+  } // namespace testing
+} // namespace sphcast
+
+#endif
