@@ -1,5 +1,7 @@
 #include "case_input.h"
 
+#include "coupling_parameters.h"
+
 #include <sphcast/common/input_error.h>
 
 #include <deal.II/base/exceptions.h>
@@ -107,6 +109,8 @@ namespace sphcast
 #ifdef SPHCAST_HAVE_MOULD_PARAMETERS
     fem::declare_mould_parameters(prm, kind == CaseKind::mould);
 #endif
+    if (kind == CaseKind::run)
+      declare_coupling_parameters(prm);
   }
 
   void

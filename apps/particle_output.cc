@@ -18,7 +18,9 @@ namespace sphcast
 
   template <int dim>
   std::string
-  ParticleOutput<dim>::write(const sph::Particles<dim> &p, const double time)
+  ParticleOutput<dim>::write(const sph::Particles<dim> &p,
+                             const double               time,
+                             const std::vector<Field>  &extra)
   {
     using namespace dealii;
     const bool heat  = p.heat_enabled;
@@ -34,6 +36,8 @@ namespace sphcast
       names.emplace_back("temperature_C");
     if (solid)
       names.emplace_back("solid_fraction");
+    for (const auto &f : extra)
+      names.push_back(f.first);
     const unsigned int n_fields = names.size();
 
     std::vector<DataOutBase::Patch<0, dim>> patches(p.n_particles());
@@ -54,6 +58,8 @@ namespace sphcast
           patch.data(c++, 0) = p.temperature[i] - 273.15;
         if (solid)
           patch.data(c++, 0) = p.solid_fraction[i];
+        for (const auto &f : extra)
+          patch.data(c++, 0) = f.second[i];
       }
 
     std::vector<

@@ -24,9 +24,17 @@ namespace sphcast
     /// Write into @p directory, files named `@p stem_NNNNN.vtu` and `@p stem.pvd`.
     ParticleOutput(const std::string &directory, const std::string &stem);
 
-    /// Write the particles at time @p time [s]; returns the VTU file name.
+    /// A further per-particle field: name and one value per particle.
+    using Field = std::pair<std::string, std::vector<double>>;
+
+    /**
+     * Write the particles at time @p time [s], with @p extra fields (casting
+     * outputs); returns the VTU file name.
+     */
     std::string
-    write(const sph::Particles<dim> &particles, double time);
+    write(const sph::Particles<dim> &particles,
+          double                     time,
+          const std::vector<Field>  &extra = {});
 
     /// Number of files written.
     unsigned int

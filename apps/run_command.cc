@@ -4,14 +4,26 @@
 #include "commands.h"
 #include "particle_output.h"
 #include "run_output.h"
+#include "coupling_parameters.h"
+#include "heat_parameters.h"
 #include "sph_parameters.h"
 
 #include <sphcast/common/input_error.h>
 #include <sphcast/common/progress.h>
+#include <sphcast/coupling/melt_mould_coupling.h>
+#include <sphcast/fem/mould_settings.h>
+#include <sphcast/fem/mould_solver.h>
+#include <sphcast/sph/heat_physics_module.h>
 #include <sphcast/sph/simulation.h>
+
+#include <deal.II/base/data_out_base.h>
+
+#include <sphcast/common/atomic_file.h>
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <memory>
 #include <iostream>
 #include <sstream>
 
@@ -89,7 +101,45 @@ namespace sphcast
       if (max_step > 0 && (scene.max_time_step <= 0 || max_step < scene.max_time_step))
         scene.max_time_step = max_step;
 
+      const sph::HeatSettings heat = parse_heat_parameters(prm, file);
+      scene.heat_enabled           = heat.enabled;
+      scene.solidification_enabled =
+        heat.enabled && heat.solidification.enabled;
+      const bool with_mould = mould_enabled(prm);
+      if (with_mould && !heat.enabled)
+        throw InputError(file,
+                         "Mould/Enabled",
+                         "a mould exchanges heat with the melt, so it needs "
+                         "Heat/Enabled = true",
+                         "Mould/Enabled = false, or Heat/Enabled = true");
+      const coupling::CouplingSettings coupling_settings =
+        parse_coupling_parameters(prm, file);
+      fem::MouldSettings mould_settings;
+      if (with_mould)
+        mould_settings = fem::parse_mould_parameters(prm, file, false);
+
       sph::Simulation<dim> sim(scene);
+      std::shared_ptr<sph::HeatPhysicsModule<dim>> heat_module;
+      if (heat.enabled)
+        {
+          heat_module = std::make_shared<sph::HeatPhysicsModule<dim>>(heat);
+          // The coupling is the only path between melt and mould.
+          if (with_mould)
+            heat_module->solver().set_wall_type(
+              coupling_settings.mould_material,
+              sph::ThermalWallType::adiabatic,
+              0.);
+          sim.add_module(heat_module);
+        }
+      std::unique_ptr<fem::MouldSolver<dim>>             mould;
+      std::unique_ptr<coupling::MeltMouldCoupling<dim>> coupler;
+      if (with_mould)
+        {
+          mould = std::make_unique<fem::MouldSolver<dim>>(mould_settings,
+                                                          MPI_COMM_WORLD);
+          coupler = std::make_unique<coupling::MeltMouldCoupling<dim>>(
+            sim, heat_module, *mould, coupling_settings);
+        }
 
       const std::string case_name = prm.get("Case name");
       RunOutput         out(output_directory(prm, cl), case_name);
@@ -102,11 +152,51 @@ namespace sphcast
           << sim.particle_spacing() << " m, h = " << sim.smoothing_length()
           << " m, c0 = " << sim.sound_speed() << " m/s, output in "
           << out.directory();
+        if (mould)
+          s << "\n  mould: " << mould->n_cells() << " cells, "
+            << mould->n_dofs() << " DoFs; "
+            << coupler->n_mould_wall_particles()
+            << " wall particles stand for it; K = "
+            << coupling_settings.sph_steps_per_coupling_step;
         out.log(s.str());
       }
 
       ParticleOutput<dim> particle_output(out.directory(), "particles");
-      particle_output.write(sim.particles(), sim.time());
+      std::vector<std::pair<double, std::string>> mould_records;
+      auto casting_fields = [&]() {
+        std::vector<typename ParticleOutput<dim>::Field> f;
+        if (!heat_module || !heat.solidification.enabled)
+          return f;
+        const auto &co = heat_module->solver().casting_outputs();
+        const auto &p  = sim.particles();
+        f.emplace_back("solidification_time_s",
+                       std::vector<double>(p.n_particles()));
+        f.emplace_back("niyama", std::vector<double>(p.n_particles()));
+        f.emplace_back("cooling_rate_K_per_s",
+                       std::vector<double>(p.n_particles()));
+        for (std::size_t i = 0; i < p.n_particles(); ++i)
+          {
+            const auto &r = co.record(p.id[i]);
+            f[0].second[i] = r.local_solidification_time();
+            f[1].second[i] = r.niyama;
+            f[2].second[i] = r.cooling_rate;
+          }
+        return f;
+      };
+      auto write_fields = [&]() {
+        particle_output.write(sim.particles(), sim.time(), casting_fields());
+        if (mould)
+          {
+            mould_records.emplace_back(
+              sim.time(),
+              mould->write_output(out.directory(),
+                                  static_cast<unsigned>(mould_records.size())));
+            write_file_atomically(out.path("mould.pvd"), [&](std::ostream &o) {
+              dealii::DataOutBase::write_pvd_record(o, mould_records);
+            });
+          }
+      };
+      write_fields();
       auto &ledger = out.csv("ledger",
                              {"time_s",
                               "kinetic_energy_J",
@@ -133,6 +223,57 @@ namespace sphcast
       const sph::Diagnostics initial = sim.diagnostics();
       add_ledger_row(initial);
 
+      // Thermal ledger: the melt's energy, what went to walls and mould.
+      CsvSeries *thermal_csv = nullptr;
+      if (heat_module)
+        thermal_csv = &out.csv("thermal",
+                               {"time_s",
+                                "melt_enthalpy_J",
+                                "heat_to_walls_J",
+                                "mean_solid_fraction",
+                                "heat_into_mould_J",
+                                "mould_stored_energy_J",
+                                "coupling_step_relative_error"});
+      CsvSeries *probe_csv = nullptr;
+      if (mould && !mould->probe_names().empty())
+        {
+          std::vector<std::string> columns{"time_s"};
+          for (const auto &n : mould->probe_names())
+            columns.push_back(n + "_C");
+          probe_csv = &out.csv("mould_probes", columns);
+        }
+      double time_fully_solid = std::numeric_limits<double>::quiet_NaN();
+      double peak_mould_probe = -std::numeric_limits<double>::infinity();
+      double last_step_error  = 0.;
+      auto add_thermal_rows = [&]() {
+        if (thermal_csv)
+          {
+            const auto &l  = heat_module->solver().ledger();
+            const double f = heat_module->solver().mean_solid_fraction(sim.particles());
+            if (heat.solidification.enabled && f >= 1. - 1e-12 &&
+                std::isnan(time_fully_solid))
+              time_fully_solid = sim.time();
+            thermal_csv->add_row({sim.time(),
+                                  l.content,
+                                  l.heat_to_walls,
+                                  f,
+                                  coupler ? coupler->interface_heat() : 0.,
+                                  mould ? mould->stored_energy() : 0.,
+                                  last_step_error});
+          }
+        if (probe_csv)
+          {
+            std::vector<double> row{sim.time()};
+            for (const double T : mould->probe_temperatures())
+              {
+                row.push_back(T - 273.15);
+                peak_mould_probe = std::max(peak_mould_probe, T - 273.15);
+              }
+            probe_csv->add_row(row);
+          }
+      };
+      add_thermal_rows();
+
       Progress    progress(end_time, case_name, std::cout);
       double      next_field = field_interval;
       double      next_probe = probe_interval;
@@ -141,8 +282,18 @@ namespace sphcast
       unsigned long long particle_steps = 0;
       while (sim.time() < end_time * (1. - 1e-12))
         {
-          sim.step();
-          particle_steps += sim.particles().n_particles();
+          const unsigned long steps_before = sim.n_steps();
+          if (coupler)
+            {
+              coupler->step();
+              last_step_error = coupler->ledger().n_steps() > 0 ?
+                                  coupler->ledger().max_step_relative_error() :
+                                  0.;
+            }
+          else
+            sim.step();
+          particle_steps += (sim.n_steps() - steps_before) *
+                            sim.particles().n_particles();
           progress.update(sim.time(), sim.n_steps());
           const bool probe_now = sim.time() >= next_probe - 1e-15;
           const bool field_now =
@@ -151,6 +302,7 @@ namespace sphcast
             {
               const sph::Diagnostics d = sim.diagnostics();
               add_ledger_row(d);
+              add_thermal_rows();
               if (d.mass_injected > 0)
                 max_mass_error = std::max(
                   max_mass_error,
@@ -179,7 +331,7 @@ namespace sphcast
             }
           if (field_now && failure.empty())
             {
-              particle_output.write(sim.particles(), sim.time());
+              write_fields();
               out.flush_csv();
               while (next_field <= sim.time())
                 next_field += field_interval;
@@ -187,7 +339,10 @@ namespace sphcast
         }
       progress.finish(sim.time(), sim.n_steps());
       if (failure.empty())
-        particle_output.write(sim.particles(), sim.time());
+        {
+          add_thermal_rows();
+          write_fields();
+        }
       out.flush_csv();
 
       const sph::Diagnostics d    = sim.diagnostics();
@@ -202,11 +357,50 @@ namespace sphcast
       s["wall_time_s"]                = wall;
       s["particles"]                  = sim.particles().n_particles();
       s["fluid_particles"]            = sim.n_fluid_particles();
-      s["mould_dofs"]                 = 0;
+      s["mould_dofs"]                 = mould ? mould->n_dofs() : 0ul;
       s["particle_steps_per_second"]  = wall > 0 ? particle_steps / wall : 0.;
       s["peak_memory_bytes"]          = peak_memory_bytes();
       s["bytes_per_particle"]         = sim.bytes_per_particle();
-      s["energy_balance_relative_error"] = nullptr;
+      if (coupler)
+        {
+          s["energy_balance_relative_error"] =
+            coupler->ledger().max_step_relative_error();
+          s["energy_ledger_J"] = {
+            {"melt_change", coupler->ledger().melt_energy_change()},
+            {"mould_change", coupler->ledger().mould_energy_change()},
+            {"outer_loss", coupler->ledger().outer_heat_loss()},
+            {"interface_heat", coupler->interface_heat()},
+            {"run_relative_error", coupler->ledger().run_relative_error()},
+            {"max_step_relative_error",
+             coupler->ledger().max_step_relative_error()}};
+        }
+      else if (heat_module)
+        {
+          const auto &l = heat_module->solver().ledger();
+          s["energy_balance_relative_error"] = std::abs(l.relative_imbalance());
+          s["energy_ledger_J"] = {{"initial_content", l.initial_content},
+                                  {"content", l.content},
+                                  {"heat_to_walls", l.heat_to_walls},
+                                  {"net_inflow", l.net_inflow}};
+        }
+      else
+        s["energy_balance_relative_error"] = nullptr;
+      if (heat_module)
+        {
+          s["mean_solid_fraction"] =
+            heat_module->solver().mean_solid_fraction(sim.particles());
+          s["time_to_full_solidification_s"] =
+            std::isnan(time_fully_solid) ? nlohmann::json(nullptr) :
+                                           nlohmann::json(time_fully_solid);
+          s["frozen_particles"] = heat_module->solver().n_frozen();
+        }
+      if (mould)
+        {
+          s["mould_cells"] = mould->n_cells();
+          s["peak_mould_probe_temperature_C"] =
+            std::isfinite(peak_mould_probe) ? nlohmann::json(peak_mould_probe) :
+                                              nlohmann::json(nullptr);
+        }
       s["mass_balance_relative_error"]   = max_mass_error;
       s["mass_ledger_kg"] = {{"injected", d.mass_injected},
                              {"inside", d.mass_inside},

@@ -1,0 +1,138 @@
+#ifndef sphcast_coupling_mould_wall_exchange_h
+#define sphcast_coupling_mould_wall_exchange_h
+
+#include <sphcast/sph/physics_module.h>
+#include <sphcast/sph/scene_settings.h>
+#include <sphcast/sph/heat_physics_module.h>
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace sphcast
+{
+  namespace coupling
+  {
+    /**
+     * Heat exchange between melt particles and the SPH wall particles that
+     * stand for the mould near the cavity, by seed eq. (24) (Cleary &
+     * Monaghan 1999): each melt–mould pair conducts with
+     * `K = 4 k_i k_j/(k_i + k_j)`, each side's conductivity at its own
+     * temperature, optionally in series with an interfacial heat-transfer
+     * coefficient h (sph::series_pair_conductance with the pair's distance
+     * along the mould's surface normal).
+     *
+     * The mould wall particles carry the FEM temperature at their position
+     * and the mould's conductivity there (set_wall_state(), once per
+     * coupling step); the thermal solver must treat their material as
+     * adiabatic, so that this module is the only path between melt and mould.
+     * Every pair is evaluated from both sides with bitwise opposite results:
+     * the heat a melt particle loses is exactly the heat booked on its wall
+     * partner, and accumulated_heat() hands that to the mould.
+     *
+     * Runs after the thermal solver's compute_rates() (it adds to the melt's
+     * enthalpy_rate) and accumulates the wall heat with the same explicit
+     * Euler step the thermal solver integrates with.
+     */
+    template <int dim>
+    class MouldWallExchange : public sph::PhysicsModule<dim>
+    {
+    public:
+      /**
+       * @param thermal        the melt's heat module (for k of the melt)
+       * @param mould_material material index of the mould wall particles
+       * @param kernel         the scene's kernel
+       * @param particle_spacing dp [m] (a wall particle's volume is dp^dim)
+       */
+      MouldWallExchange(std::shared_ptr<const sph::HeatPhysicsModule<dim>> thermal,
+                        std::uint8_t      mould_material,
+                        sph::KernelType   kernel,
+                        double            particle_spacing);
+
+      std::string
+      name() const override;
+
+      void
+      initialise(sph::StepContext<dim> &ctx) override;
+
+      void
+      compute_rates(sph::StepContext<dim> &ctx) override;
+
+      void
+      integrate(sph::StepContext<dim> &ctx) override;
+
+      void
+      renumbered(const std::vector<std::uint32_t> &old_index_of_new) override;
+
+      /**
+       * Interfacial heat-transfer coefficient h(t) [W/(m^2 K)] as a time
+       * table; an empty table (the default) is perfect contact.
+       */
+      void
+      set_heat_transfer_coefficient(const sph::TimeTable &h);
+
+      /**
+       * Outward unit normal of the mould surface (pointing into the cavity)
+       * nearest to each particle, for the series resistance; only read for
+       * mould wall particles. Indexed like the particles.
+       */
+      void
+      set_surface_normals(std::vector<sph::Vec<dim>> normals);
+
+      /**
+       * Set the mould state seen by the melt: @p conductivity [W/(m K)] of
+       * every particle (only mould wall entries are read; their temperature
+       * is the particles' temperature array, which the caller sets).
+       */
+      void
+      set_wall_conductivity(std::vector<double> conductivity);
+
+      /// Heat booked on each particle since the last reset [J] (J/m in 2D);
+      /// nonzero only on mould wall particles.
+      const std::vector<double> &
+      accumulated_heat() const
+      {
+        return heat;
+      }
+
+      /// Zero accumulated_heat().
+      void
+      reset_accumulated_heat();
+
+      /// Whether particle @p i is a mould wall particle.
+      bool
+      is_mould_wall(const sph::Particles<dim> &p, std::size_t i) const
+      {
+        return p.kind[i] == sph::ParticleKind::wall &&
+               p.material[i] == mould_material;
+      }
+
+      /// Heat flowing from the melt into the mould at the last
+      /// compute_rates() [W] (W/m in 2D).
+      double
+      heat_rate_into_mould() const
+      {
+        return last_rate;
+      }
+
+    private:
+      std::shared_ptr<const sph::HeatPhysicsModule<dim>> thermal;
+      std::uint8_t                                   mould_material;
+      sph::KernelType                                kernel;
+      double                                         dp;
+      sph::TimeTable                                 htc;
+      std::vector<sph::Vec<dim>>                     normals;
+      std::vector<double>                            k_wall;
+      std::vector<double>                            rate;
+      std::vector<double>                            heat;
+      double                                         last_rate = 0.;
+
+      template <class Kernel>
+      void
+      compute_with(const Kernel &w, sph::StepContext<dim> &ctx);
+    };
+  } // namespace coupling
+} // namespace sphcast
+
+#endif

@@ -1,0 +1,130 @@
+#ifndef sphcast_sph_heat_settings_h
+#define sphcast_sph_heat_settings_h
+
+#include <sphcast/sph/melt_properties.h>
+
+namespace sphcast
+{
+  namespace sph
+  {
+    /// How the solid fraction follows temperature between solidus and
+    /// liquidus.
+    enum class SolidFractionModel
+    {
+      /// Equilibrium solidification on a linear phase diagram (lever rule).
+      lever_rule,
+      /// No diffusion in the solid, complete mixing in the liquid (Scheil
+      /// 1942); the liquid left at the solidus freezes there as eutectic.
+      scheil
+    };
+
+    /// How the melt viscosity rises with solid fraction.
+    enum class MushyViscosityModel
+    {
+      /// Liquid viscosity up to the coherency fraction.
+      none,
+      /// Krieger & Dougherty (1959) suspension viscosity.
+      krieger_dougherty1959
+    };
+
+    /// What the wall particles of the scene do thermally.
+    enum class ThermalWallType
+    {
+      /// Held at the wall temperature, in perfect contact with the melt.
+      fixed_temperature,
+      /// No heat crosses the wall.
+      adiabatic,
+      /// At the wall temperature behind an interfacial heat-transfer
+      /// coefficient (the mould's role until the FEM coupling exists).
+      heat_transfer_coefficient,
+      /// The wall particles are a solid material (a chill, a mould) with
+      /// their own enthalpy, conducting like the melt.
+      conducting
+    };
+
+    /// The SPH kernel the conduction sum uses (the flow's kernel).
+    enum class ThermalKernel
+    {
+      cubic_spline_monaghan1992,
+      wendland_c2_1995
+    };
+
+    /// Solidification of the melt. Temperatures in K, SI units.
+    struct SolidificationSettings
+    {
+      /// Track solid fraction and release latent heat.
+      bool enabled = false;
+      /// Solidus T_s [K]; equal to the liquidus for a pure metal.
+      double solidus_temperature = 557. + 273.15;
+      /// Liquidus T_l [K].
+      double liquidus_temperature = 613. + 273.15;
+      /// Latent heat of fusion L [J/kg].
+      double latent_heat = 3.89e5;
+      /// Lever rule or Scheil.
+      SolidFractionModel model = SolidFractionModel::lever_rule;
+      /**
+       * Melting point of the pure solvent T_m [K] (660.3 °C for Al): with
+       * the liquidus and solidus it fixes the linear phase diagram, whose
+       * partition coefficient is `k = (T_m - T_l)/(T_m - T_s)`.
+       */
+      double solvent_melting_temperature = 660.3 + 273.15;
+      /// Solid fraction at which a fluid particle becomes frozen [-].
+      double coherency_fraction = 0.6;
+      /// Whether particles freeze (stop moving) at the coherency fraction.
+      bool freeze_at_coherency = true;
+      /// A frozen particle flows again below coherency minus this [-], so
+      /// that a particle at the threshold does not flicker.
+      double remelt_hysteresis = 0.05;
+      /// Viscosity of the mushy zone.
+      MushyViscosityModel viscosity_model =
+        MushyViscosityModel::krieger_dougherty1959;
+      /// Maximum packing fraction f_max of Krieger–Dougherty [-].
+      double maximum_packing_fraction = 0.64;
+      /// Intrinsic viscosity [eta] of Krieger–Dougherty [-] (2.5: spheres).
+      double intrinsic_viscosity = 2.5;
+      /// Cap of mu/mu_liquid [-], reached before f_max.
+      double maximum_viscosity_ratio = 1e4;
+      /**
+       * End of feeding, where cooling rate, temperature gradient and the
+       * Niyama criterion are recorded: the temperature
+       * `T_s + fraction (T_l - T_s)` [-] (Carlson & Beckermann 2009 use
+       * 0.1). A temperature rather than a solid fraction, because a
+       * fraction may fall on an isothermal eutectic plateau, where the
+       * cooling rate is zero and the criterion infinite.
+       */
+      double feeding_end_temperature_fraction = 0.1;
+    };
+
+    /// Thermal walls of the scene. Temperatures in K.
+    struct ThermalWallSettings
+    {
+      /// Fixed temperature, adiabatic, heat-transfer coefficient, conducting.
+      ThermalWallType type = ThermalWallType::fixed_temperature;
+      /// Wall temperature [K] (initial temperature of a conducting wall).
+      double temperature = 200. + 273.15;
+      /// Interfacial heat-transfer coefficient h [W/(m^2 K)].
+      double heat_transfer_coefficient = 5000.;
+      /// Material of a conducting wall.
+      MeltProperties material = MeltProperties::from_library("H13");
+    };
+
+    /// Everything the SPH heat and solidification model reads from input.
+    struct HeatSettings
+    {
+      /// Solve the enthalpy equation at all.
+      bool enabled = false;
+      /// Initial melt temperature [K].
+      double initial_temperature = 700. + 273.15;
+      /// The melt's properties.
+      MeltProperties melt = MeltProperties::from_library("A356");
+      /// Thermal walls.
+      ThermalWallSettings wall;
+      /// Solidification.
+      SolidificationSettings solidification;
+      /// C in the time-step limit `dt <= C h^2/alpha` [-].
+      double time_step_factor = 0.1;
+    };
+  } // namespace sph
+} // namespace sphcast
+
+#endif

@@ -1,0 +1,114 @@
+#ifndef sphcast_sph_physics_module_h
+#define sphcast_sph_physics_module_h
+
+#include <sphcast/sph/neighbour_search.h>
+#include <sphcast/sph/particles.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace sphcast
+{
+  namespace sph
+  {
+    struct SceneSettings;
+
+    /**
+     * What a physics module sees during one step: the particles, the cell
+     * list built on their current positions (valid during compute_rates();
+     * query radius at most support_radius) and the scene's constants.
+     */
+    template <int dim>
+    struct StepContext
+    {
+      /// All particles (fluid, wall, frozen, inlet buffer).
+      Particles<dim> &particles;
+      /// Cell list on particles.position, cell edge >= support_radius.
+      const CellList<dim> &cells;
+      /// The scene as read from the input.
+      const SceneSettings &settings;
+      /// Smoothing length h [m].
+      double h;
+      /// Kernel support radius 2h [m].
+      double support_radius;
+      /// Particle spacing dp [m].
+      double particle_spacing;
+      /// Time at the start of the step [s].
+      double time;
+      /// Step size [s]; 0 before the first step (initialise()).
+      double time_step;
+      /// Number of completed steps.
+      unsigned long step;
+    };
+
+    /**
+     * A physics term that rides on the flow solver's particles and neighbour
+     * search (heat conduction, solidification, coupling). Simulation::step()
+     * calls, in this order:
+     *  1. max_time_step() of every module (the step is the minimum with the
+     *     flow's limits);
+     *  2. the flow's kick-drift (skipped when the flow is disabled), inflow,
+     *     outflow and reordering; renumbered()/added() when particles moved in
+     *     memory or appeared;
+     *  3. the neighbour search on the new positions, the flow's rates, then
+     *     compute_rates() of every module;
+     *  4. the flow's final kick, then integrate() of every module.
+     * A thermal-only scene (flow disabled) runs 1, 3 and 4 with no
+     * continuity/momentum work; the cell list is then built once and reused
+     * while no particle moves.
+     */
+    template <int dim>
+    class PhysicsModule
+    {
+    public:
+      virtual ~PhysicsModule() = default;
+
+      /// Name of the term for Simulation::physics(), e.g. "heat_conduction".
+      virtual std::string
+      name() const = 0;
+
+      /// Called once when the module is added (time_step = 0).
+      virtual void
+      initialise(StepContext<dim> &)
+      {}
+
+      /// Largest stable step for this term [s]; +inf when it imposes none.
+      virtual double
+      max_time_step(const StepContext<dim> &) const
+      {
+        return std::numeric_limits<double>::infinity();
+      }
+
+      /// Rates on the current positions; the cell list is valid.
+      virtual void
+      compute_rates(StepContext<dim> &)
+      {}
+
+      /// Advance the module's fields by ctx.time_step.
+      virtual void
+      integrate(StepContext<dim> &)
+      {}
+
+      /**
+       * Particles were permuted or removed: new index k holds the particle
+       * that had index old_index_of_new[k]. Particles' own arrays (thermal
+       * ones included) are already renumbered; only state a module keeps
+       * outside Particles needs this.
+       */
+      virtual void
+      renumbered(const std::vector<std::uint32_t> & /*old_index_of_new*/)
+      {}
+
+      /// Particles [begin, end) were just emitted by an inlet (set their
+      /// thermal state: the pouring temperature).
+      virtual void
+      added(StepContext<dim> &, std::size_t /*begin*/, std::size_t /*end*/)
+      {}
+    };
+  } // namespace sph
+} // namespace sphcast
+
+#endif

@@ -1,0 +1,257 @@
+#ifndef sphcast_sph_scene_settings_h
+#define sphcast_sph_scene_settings_h
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace sphcast
+{
+  namespace sph
+  {
+    /// A point or direction; in 2D the third component is ignored [m].
+    using Point3 = std::array<double, 3>;
+
+    /// Smoothing kernel.
+    enum class KernelType
+    {
+      cubic_spline, ///< Monaghan 1992, seed eq. (7)
+      wendland_c2   ///< Wendland 1995
+    };
+
+    /// Viscous term of the momentum equation.
+    enum class ViscosityModel
+    {
+      cleary1998, ///< seed eq. (17), factor xi
+      morris1997, ///< Morris, Fox, Zhu 1997
+      none        ///< inviscid
+    };
+
+    /// How walls act on the fluid.
+    enum class BoundaryModel
+    {
+      adami2012,   ///< dummy particles, extrapolated p and v
+      monaghan1994 ///< repulsive force from one layer of wall particles
+    };
+
+    /// Tangential condition at walls (Adami 2012 only).
+    enum class SlipCondition
+    {
+      no_slip,
+      free_slip
+    };
+
+    /// Density diffusion in the continuity equation.
+    enum class DensityDiffusion
+    {
+      none,
+      molteni2009,  ///< Molteni & Colagrossi 2009
+      fourtakas2019 ///< Fourtakas et al. 2019: hydrostatic part removed
+    };
+
+    /// A fluid material [SI].
+    struct FluidMaterial
+    {
+      /// Reference density rho0 [kg/m^3].
+      double density = 1000.;
+      /// Dynamic viscosity mu [Pa s].
+      double viscosity = 1e-3;
+    };
+
+    /// Axis-aligned box [m].
+    struct Box
+    {
+      Point3 lower{};
+      Point3 upper{};
+    };
+
+    /// A box of fluid particles of one material.
+    struct FluidBlock
+    {
+      Box          box;
+      unsigned int material = 0;
+      /// Initial velocity [m/s].
+      Point3 velocity{};
+    };
+
+    /**
+     * A tank: wall layers outside its faces, fluid space inside. With
+     * open_top the face of largest last coordinate (y in 2D, z in 3D) is
+     * missing and the side walls rise to the domain's top.
+     */
+    struct Container
+    {
+      Box  box;
+      bool open_top = false;
+    };
+
+    /// Half-space wall: solid on the side opposite to @p normal [m].
+    struct Plane
+    {
+      Point3 point{};
+      /// Points into the fluid space.
+      Point3 normal{0., 1., 0.};
+    };
+
+    /**
+     * Cylinder between axis points a and b of given radius (2D: disc of
+     * centre a). solid = true: an obstacle; false: a pipe or cup whose
+     * inside is fluid space and whose outside (within the wall thickness) is
+     * wall.
+     */
+    struct Cylinder
+    {
+      Point3 a{};
+      Point3 b{};
+      double radius = 0.;
+      bool   solid  = true;
+    };
+
+    /**
+     * A closed surface: STL (ASCII or binary) in 3D, a closed polyline
+     * (`x y` per line) in 2D; coordinates times scale plus translation [m].
+     * fluid_inside: a mould cavity (walls outside, the inside may be filled);
+     * otherwise a solid obstacle (walls inside).
+     */
+    struct SurfaceFile
+    {
+      std::string file;
+      double      scale = 1.;
+      Point3      translation{};
+      bool        fluid_inside = true;
+      /// Fill the inside with fluid particles (cavity only).
+      bool fill = false;
+    };
+
+    /// Piecewise-linear table of (time [s], value) pairs, constant outside.
+    using TimeTable = std::vector<std::pair<double, double>>;
+
+    /**
+     * An inlet: a disc (3D) or segment (2D) of given radius centred at
+     * `centre`, emitting particles along `direction` at the speed of
+     * speed_table, or at flow_rate / area when flow_rate > 0.
+     */
+    struct Inlet
+    {
+      Point3 centre{};
+      Point3 direction{0., 1., 0.};
+      /// Radius (3D) or half width (2D) [m].
+      double radius = 0.;
+      /// Speed along direction over time [s -> m/s].
+      TimeTable speed_table;
+      /// Volumetric flow rate [m^3/s] (2D: [m^2/s] per unit depth); <= 0:
+      /// use speed_table.
+      double       flow_rate = 0.;
+      unsigned int material  = 0;
+    };
+
+    /// A box of wall particles moving along direction at speed_table.
+    struct Piston
+    {
+      Box       box;
+      Point3    direction{1., 0., 0.};
+      TimeTable speed_table;
+    };
+
+    /// A probe point whose fluid arrival time is recorded.
+    struct Probe
+    {
+      std::string name;
+      Point3      point{};
+    };
+
+    /**
+     * Dimension-independent description of an SPH scene, as read from the
+     * `Geometry`, `Flow`, `Melt`, `Inflow`, `Outflow` and `Probes` sections
+     * (apps/sph_parameters.cc). SI units; 2D scenes ignore third components
+     * and count mass per metre of depth.
+     */
+    struct SceneSettings
+    {
+      /// 2 or 3.
+      int dimension = 2;
+
+      // ---- materials
+      std::vector<FluidMaterial> materials{FluidMaterial()};
+
+      // ---- geometry
+      /// Particle spacing dp [m].
+      double particle_spacing = 0.001;
+      std::vector<FluidBlock>  fluid_blocks;
+      std::vector<Container>   containers;
+      std::vector<Box>         solid_boxes;
+      std::vector<Plane>       planes;
+      std::vector<Cylinder>    cylinders;
+      std::vector<SurfaceFile> surfaces;
+      std::vector<Piston>      pistons;
+      /// Domain: leak detection box, periodic period; empty (lower == upper):
+      /// the bounding box of the initial particles grown by 10%.
+      Box domain;
+      /// Periodic directions (period = domain extent).
+      std::array<bool, 3> periodic{{false, false, false}};
+      /// Wall layers; 0: as many as the support radius needs.
+      unsigned int n_wall_layers = 0;
+      /// Refuse scenes with more particles than this (a mistyped scale).
+      double max_particles = 5e7;
+
+      // ---- flow
+      /// Solve continuity and momentum; false: particles rest (thermal only).
+      bool           flow_enabled = true;
+      KernelType     kernel       = KernelType::cubic_spline;
+      /// Smoothing length over particle spacing h/dp [-].
+      double         h_over_dp = 1.3;
+      ViscosityModel viscosity = ViscosityModel::cleary1998;
+      /// Cleary factor xi [-]; <= 0: the effective value measured with
+      /// Poiseuille start-up at h = 1.3 dp, 4.6 (2D) and 5.6 (3D); the
+      /// Taylor-consistent d + 2 leaves the flow 13-16 % too fast.
+      double           cleary_xi = 0.;
+      BoundaryModel    boundary  = BoundaryModel::adami2012;
+      SlipCondition    slip      = SlipCondition::no_slip;
+      DensityDiffusion density_diffusion = DensityDiffusion::fourtakas2019;
+      /// delta-SPH coefficient delta [-].
+      double delta = 0.1;
+      /// Gravity [m/s^2].
+      Point3 gravity{0., -9.81, 0.};
+      /// Artificial sound speed c0 [m/s]; <= 0: 10 times the largest of
+      /// sqrt(2 g H) over the fluid's height and the inlet speeds.
+      double sound_speed = 0.;
+      /// Tait exponent gamma [-].
+      double tait_gamma = 7.;
+      /// Time-step factors: acoustic (h/(c+|v|)), force (sqrt(h/|a|)) and
+      /// viscous (h^2/nu) [-].
+      double cfl_acoustic = 0.25;
+      double cfl_force    = 0.25;
+      double cfl_viscous  = 0.125;
+      /// Upper bound on the step [s]; <= 0: none.
+      double max_time_step = 0.;
+      /// Shepard density re-initialisation (seed eq. 19) every this many
+      /// steps; 0: never.
+      unsigned int shepard_interval = 0;
+      /// Variable smoothing length h = h0 (rho0/rho)^(1/d) (seed eq. 20).
+      bool variable_h = false;
+      /// Renumber particles by cell every this many steps; 0: never.
+      unsigned int reorder_interval = 25;
+      /// Leak check every this many steps (diagnostic only).
+      unsigned int leak_check_interval = 1;
+      /// OpenMP threads; 0: the OpenMP default.
+      unsigned int n_threads = 0;
+
+      // ---- inflow / outflow
+      std::vector<Inlet> inlets;
+      /// Boxes that remove fluid particles entering them.
+      std::vector<Box> outlets;
+
+      // ---- tracking
+      /// Cavity whose fill fraction is tracked; empty: none.
+      Box                fill_region;
+      std::vector<Probe> probes;
+
+      // ---- thermal hand-over (the heat module owns the physics)
+      bool heat_enabled           = false;
+      bool solidification_enabled = false;
+    };
+  } // namespace sph
+} // namespace sphcast
+
+#endif

@@ -1,0 +1,155 @@
+#ifndef sphcast_sph_simulation_h
+#define sphcast_sph_simulation_h
+
+#include <sphcast/sph/neighbour_search.h>
+#include <sphcast/sph/particles.h>
+#include <sphcast/sph/physics_module.h>
+#include <sphcast/sph/scene_settings.h>
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sphcast
+{
+  namespace sph
+  {
+    /// Global quantities of a scene at one instant.
+    struct Diagnostics
+    {
+      /// Kinetic, gravitational potential (relative to y = 0 or z = 0) and
+      /// Tait elastic energy of the fluid [J] (per metre of depth in 2D).
+      double kinetic_energy   = 0.;
+      double potential_energy = 0.;
+      double elastic_energy   = 0.;
+      /// Fluid mass ledger [kg] (kg/m in 2D): injected = initial fluid plus
+      /// inlet emission; injected = inside + removed to round-off.
+      double mass_injected = 0.;
+      double mass_inside   = 0.;
+      double mass_removed  = 0.;
+      /// Fluid particles outside the domain or inside a wall at the last
+      /// leak check.
+      std::size_t n_leaked = 0;
+      /// max over fluid of |rho/rho0 - 1| [-].
+      double max_density_error = 0.;
+      /// Filled share of the fill region's fluid space [-]; 0 without one.
+      double fill_fraction = 0.;
+      /// Largest fluid speed [m/s].
+      double max_speed = 0.;
+    };
+
+    /**
+     * Weakly compressible SPH for the melt: continuity (seed eq. 16) with
+     * delta-SPH density diffusion, momentum with the symmetric pressure term
+     * and Cleary (eq. 17) or Morris viscosity, Tait equation of state
+     * (eq. 21/22), gravity, dummy walls (Adami 2012) or repulsive walls
+     * (Monaghan 1994), inlets, pistons and outlets, integrated with a
+     * kick-drift-kick velocity Verlet scheme at an adaptive step.
+     *
+     * Further terms (heat, solidification) plug in as PhysicsModule objects
+     * and share the neighbour search. Particle order changes (reordering by
+     * cell, outflow); refer to particles by Particles::id across steps.
+     */
+    template <int dim>
+    class Simulation
+    {
+    public:
+      /**
+       * Build the particles of @p settings: fluid blocks and filled cavities
+       * on a lattice of spacing dp, wall layers along the walls.
+       * @throws sphcast::InputError for bad geometry (open surface, no fluid
+       *   space, absurd particle count, periodic extent not a multiple of dp).
+       */
+      explicit Simulation(const SceneSettings &settings);
+      ~Simulation();
+
+      /// Add a physics term; its initialise() runs now.
+      void
+      add_module(std::shared_ptr<PhysicsModule<dim>> module);
+
+      /// One adaptive step; returns its size dt [s].
+      double
+      step();
+
+      /// Physical time [s].
+      double
+      time() const;
+
+      /// Completed steps.
+      unsigned long
+      n_steps() const;
+
+      /// All particles.
+      const Particles<dim> &
+      particles() const;
+
+      /// All particles, for the heat and coupling layers' thermal fields.
+      Particles<dim> &
+      particles();
+
+      /// Number of fluid particles (moving melt).
+      std::size_t
+      n_fluid_particles() const;
+
+      /// Energies, mass ledger, leaks, density error, fill fraction.
+      Diagnostics
+      diagnostics() const;
+
+      /**
+       * Names of the terms that ran in the last step (or will run, before
+       * the first), e.g. "continuity", "momentum", "viscosity_cleary1998",
+       * "boundary_adami2012", "delta_sph_fourtakas2019", "gravity", then the
+       * modules' names.
+       */
+      std::vector<std::string>
+      physics() const;
+
+      /// Probe names, in input order.
+      std::vector<std::string>
+      probe_names() const;
+
+      /// First time fluid reached each probe [s]; NaN if not yet.
+      std::vector<double>
+      probe_arrival_times() const;
+
+      /// Smoothing length h [m].
+      double
+      smoothing_length() const;
+
+      /// Particle spacing dp [m].
+      double
+      particle_spacing() const;
+
+      /// Sound speed c0 in use [m/s].
+      double
+      sound_speed() const;
+
+      /// Cleary factor xi in use [-].
+      double
+      cleary_xi() const;
+
+      /// The neighbour search on the current positions.
+      const CellList<dim> &
+      cell_list() const;
+
+      /// Bytes held per particle (particles, cell list, scratch).
+      double
+      bytes_per_particle() const;
+
+      /// Neighbour pairs visited in the last rate evaluation.
+      std::size_t
+      n_interactions() const;
+
+      /// The scene.
+      const SceneSettings &
+      settings() const;
+
+    private:
+      class Implementation;
+      std::unique_ptr<Implementation> impl;
+    };
+  } // namespace sph
+} // namespace sphcast
+
+#endif

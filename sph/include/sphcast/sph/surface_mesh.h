@@ -1,0 +1,97 @@
+#ifndef sphcast_sph_surface_mesh_h
+#define sphcast_sph_surface_mesh_h
+
+#include <sphcast/sph/vec.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace sphcast
+{
+  namespace sph
+  {
+    /**
+     * A closed surface for geometry input: triangles read from STL (ASCII or
+     * binary) in 3D, segments of a closed polyline (`x y` per line, last
+     * point equal to the first, `#` comments) in 2D.
+     *
+     * Closedness is checked on load (every edge shared by exactly two
+     * facets; 2D: the polyline returns to its start), since inside/outside
+     * of an open surface is undefined. The signed distance uses a bucket
+     * grid: distances within `band` of the surface are exact, beyond it only
+     * the sign (ray-crossing parity along +x) is computed.
+     */
+    template <int dim>
+    class SurfaceMesh
+    {
+    public:
+      /**
+       * Load @p file, scale and translate it [m].
+       * @param band distance up to which distance() is exact [m]
+       * @throws sphcast::InputError if unreadable, empty or not closed
+       *   (parameter: @p parameter)
+       */
+      SurfaceMesh(const std::string &file,
+                  double             scale,
+                  const Vec<dim>    &translation,
+                  double             band,
+                  const std::string &input_file,
+                  const std::string &parameter);
+
+      /// Signed distance, negative inside [m]; beyond the band, ±(band + |
+      /// distance to the bounding box|) with the right sign.
+      double
+      signed_distance(const Vec<dim> &x) const;
+
+      /// Inside test (parity of crossings of the ray along +x).
+      bool
+      inside(const Vec<dim> &x) const;
+
+      /// Bounding box [m].
+      const Vec<dim> &
+      lower() const
+      {
+        return lower_;
+      }
+      const Vec<dim> &
+      upper() const
+      {
+        return upper_;
+      }
+
+      /// Number of facets (triangles, segments).
+      std::size_t
+      n_facets() const
+      {
+        return facets.size();
+      }
+
+      /// Enclosed volume [m^3] (area [m^2] in 2D), by the divergence theorem.
+      double
+      enclosed_volume() const;
+
+    private:
+      using Facet = std::array<Vec<dim>, dim>;
+      std::vector<Facet> facets;
+      Vec<dim>           lower_, upper_;
+      double             band_;
+
+      // Distance buckets: cubic cells of edge `cell`, facets listed in every
+      // cell their bounding box (grown by band) touches.
+      double                             cell;
+      std::array<int, dim>               n_cells{};
+      std::vector<std::vector<unsigned>> buckets;
+      // Ray buckets: facets by the cell of their extent across x.
+      std::array<int, dim>               n_ray{};
+      std::vector<std::vector<unsigned>> ray_buckets;
+
+      void
+      build_buckets();
+      double
+      unsigned_distance(const Vec<dim> &x, double limit) const;
+    };
+  } // namespace sph
+} // namespace sphcast
+
+#endif

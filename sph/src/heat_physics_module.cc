@@ -1,0 +1,121 @@
+#include <sphcast/sph/heat_physics_module.h>
+#include <sphcast/sph/scene_settings.h>
+#include <stdexcept>
+
+namespace sphcast
+{
+  namespace sph
+  {
+    template <int dim>
+    HeatPhysicsModule<dim>::HeatPhysicsModule(const HeatSettings &settings)
+      : heat_settings(settings)
+    {}
+
+
+
+    template <int dim>
+    std::string
+    HeatPhysicsModule<dim>::name() const
+    {
+      return "heat_conduction_cleary1999";
+    }
+
+
+
+    template <int dim>
+    void
+    HeatPhysicsModule<dim>::initialise(StepContext<dim> &ctx)
+    {
+      const ThermalKernel kernel =
+        ctx.settings.kernel == KernelType::wendland_c2 ?
+          ThermalKernel::wendland_c2_1995 :
+          ThermalKernel::cubic_spline_monaghan1992;
+      thermal =
+        std::make_unique<ThermalSolver<dim>>(heat_settings, ctx.h, kernel);
+      thermal->initialise(ctx.particles);
+      cache_energy(ctx.particles);
+    }
+
+
+
+    template <int dim>
+    double
+    HeatPhysicsModule<dim>::max_time_step(const StepContext<dim> &ctx) const
+    {
+      return thermal->time_step_limit(ctx.particles);
+    }
+
+
+
+    template <int dim>
+    void
+    HeatPhysicsModule<dim>::compute_rates(StepContext<dim> &ctx)
+    {
+      thermal->compute_rates(ctx.particles, ctx.cells);
+    }
+
+
+
+    template <int dim>
+    void
+    HeatPhysicsModule<dim>::integrate(StepContext<dim> &ctx)
+    {
+      thermal->integrate(ctx.particles, ctx.time_step);
+      cache_energy(ctx.particles);
+    }
+
+
+
+    template <int dim>
+    void
+    HeatPhysicsModule<dim>::renumbered(
+      const std::vector<std::uint32_t> &old_index_of_new)
+    {
+      // Whatever is not kept was removed: its energy leaves the ledger.
+      double total = 0., kept = 0.;
+      for (const double e : energy_by_index)
+        total += e;
+      std::vector<double> renumbered_energy(old_index_of_new.size(), 0.);
+      for (std::size_t k = 0; k < old_index_of_new.size(); ++k)
+        {
+          renumbered_energy[k] = energy_by_index[old_index_of_new[k]];
+          kept += renumbered_energy[k];
+        }
+      energy_by_index.swap(renumbered_energy);
+      if (total != kept)
+        thermal->account_removed_energy(total - kept);
+    }
+
+
+
+    template <int dim>
+    void
+    HeatPhysicsModule<dim>::added(StepContext<dim> &ctx,
+                                  const std::size_t begin,
+                                  const std::size_t end)
+    {
+      thermal->initialise_added_particles(ctx.particles,
+                                          begin,
+                                          end,
+                                          heat_settings.initial_temperature);
+      cache_energy(ctx.particles);
+    }
+
+
+
+    template <int dim>
+    void
+    HeatPhysicsModule<dim>::cache_energy(const Particles<dim> &particles)
+    {
+      energy_by_index.assign(particles.n_particles(), 0.);
+      for (std::size_t i = 0; i < particles.n_particles(); ++i)
+        if (thermal->role(particles, i) == ThermalRole::active)
+          energy_by_index[i] = particles.mass[i] * particles.enthalpy[i];
+    }
+
+
+
+    template class HeatPhysicsModule<2>;
+    template class HeatPhysicsModule<3>;
+  } // namespace sph
+} // namespace sphcast

@@ -1,0 +1,110 @@
+#include <sphcast/sph/neighbour_search.h>
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace sphcast
+{
+  namespace sph
+  {
+    template <int dim>
+    void
+    CellList<dim>::set_periodicity(const unsigned int d,
+                                   const double       lower_bound,
+                                   const double       upper_bound)
+    {
+      if (d >= static_cast<unsigned int>(dim) || !(upper_bound > lower_bound))
+        throw std::invalid_argument(
+          "CellList::set_periodicity: bad direction or empty period");
+      periodic[d]      = true;
+      period_lower[d]  = lower_bound;
+      period_length[d] = upper_bound - lower_bound;
+      any_periodic     = true;
+    }
+
+    template <int dim>
+    void
+    CellList<dim>::build(const std::vector<Vec<dim>> &x, const double cell_size)
+    {
+      if (!(cell_size > 0.))
+        throw std::invalid_argument("CellList::build: cell size must be > 0");
+      if (x.size() >= std::numeric_limits<std::uint32_t>::max())
+        throw std::length_error("CellList::build: more than 2^32 points");
+      max_radius        = cell_size;
+      const std::size_t n_points = x.size();
+
+      // Grid: the bounding box in open directions, the period in periodic
+      // ones (edge stretched so that a whole number of cells fills it).
+      std::array<double, dim> upper;
+      for (int d = 0; d < dim; ++d)
+        {
+          lower[d] = std::numeric_limits<double>::max();
+          upper[d] = std::numeric_limits<double>::lowest();
+        }
+      for (const auto &p : x)
+        for (int d = 0; d < dim; ++d)
+          {
+            lower[d] = std::min(lower[d], p[d]);
+            upper[d] = std::max(upper[d], p[d]);
+          }
+      std::size_t total = 1;
+      for (int d = 0; d < dim; ++d)
+        {
+          if (periodic[d])
+            {
+              lower[d] = period_lower[d];
+              n[d]     = static_cast<int>(period_length[d] / cell_size);
+              if (n[d] < 3)
+                throw std::invalid_argument(
+                  "CellList: a periodic direction must hold at least three "
+                  "cells of the support radius (period " +
+                  std::to_string(period_length[d]) + " m)");
+              edge[d] = period_length[d] / n[d];
+            }
+          else
+            {
+              if (n_points == 0)
+                lower[d] = upper[d] = 0.;
+              edge[d] = cell_size;
+              n[d] = static_cast<int>((upper[d] - lower[d]) / cell_size) + 1;
+            }
+          inv_edge[d] = 1. / edge[d];
+          total *= static_cast<std::size_t>(n[d]);
+        }
+      if (total > std::numeric_limits<std::uint32_t>::max() / 2)
+        throw std::length_error(
+          "CellList::build: the grid needs more than 2^31 cells; the points "
+          "are spread far wider than the cell size");
+
+      cell_start.assign(total + 1, 0);
+      cell_of_point.resize(n_points);
+      for (std::size_t i = 0; i < n_points; ++i)
+        {
+          std::size_t c = 0;
+          for (int d = dim - 1; d >= 0; --d)
+            {
+              int cd = cell_coordinate(x[i], d);
+              cd     = std::clamp(cd, 0, n[d] - 1); // round-off at the edge
+              c      = c * n[d] + cd;
+            }
+          cell_of_point[i] = static_cast<std::uint32_t>(c);
+          ++cell_start[c + 1];
+        }
+      for (std::size_t c = 0; c < total; ++c)
+        cell_start[c + 1] += cell_start[c];
+      sorted.resize(n_points);
+      // Stable scatter: a running cursor per cell, kept in a copy of the
+      // start offsets so that cell_start stays valid.
+      std::vector<std::uint32_t> &cursor = scratch;
+      cursor.assign(cell_start.begin(), cell_start.end() - 1);
+      for (std::size_t i = 0; i < n_points; ++i)
+        sorted[cursor[cell_of_point[i]]++] = static_cast<std::uint32_t>(i);
+    }
+
+    template class CellList<1>;
+    template class CellList<2>;
+    template class CellList<3>;
+  } // namespace sph
+} // namespace sphcast

@@ -1,0 +1,126 @@
+// The mould solver on 2 MPI ranks gives the answers of a serial solve of the
+// same case (done on MPI_COMM_SELF on every rank) to solver tolerance.
+#include <sphcast/common/input_error.h>
+#include <sphcast/fem/mould_solver.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "../fem/mould_test_cases.h"
+
+using namespace sphcast::fem;
+using namespace sphcast::fem::testing;
+
+namespace
+{
+  template <int dim>
+  void
+  expect_same_answers(const MouldSettings &s, const unsigned int n_steps, const double dt, const double tolerance)
+  {
+    ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u);
+    MouldSolver<dim> parallel(s, MPI_COMM_WORLD);
+    MouldSolver<dim> serial(s, MPI_COMM_SELF);
+    EXPECT_EQ(parallel.n_dofs(), serial.n_dofs());
+    ASSERT_EQ(parallel.interface_points().size(), serial.interface_points().size());
+    for (unsigned int i = 0; i < serial.interface_points().size(); ++i)
+      for (int d = 0; d < dim; ++d)
+        {
+          EXPECT_EQ(parallel.interface_points()[i][d], serial.interface_points()[i][d]);
+          EXPECT_EQ(parallel.interface_normals()[i][d], serial.interface_normals()[i][d]);
+        }
+    for (unsigned int i = 0; i < n_steps; ++i)
+      {
+        parallel.advance(dt);
+        serial.advance(dt);
+      }
+    const auto Tp = parallel.probe_temperatures(), Ts = serial.probe_temperatures();
+    ASSERT_EQ(Tp.size(), Ts.size());
+    for (unsigned int i = 0; i < Tp.size(); ++i)
+      EXPECT_NEAR(Tp[i], Ts[i], tolerance * Ts[i]) << "probe " << i;
+    EXPECT_NEAR(parallel.stored_energy(), serial.stored_energy(), tolerance * std::abs(serial.stored_energy()));
+    EXPECT_NEAR(parallel.boundary_heat_inflow(), serial.boundary_heat_inflow(), tolerance * std::abs(serial.boundary_heat_inflow()));
+    const auto Ip = parallel.interface_temperatures(), Is = serial.interface_temperatures();
+    double     worst = 0.;
+    for (unsigned int i = 0; i < Is.size(); ++i)
+      worst = std::max(worst, std::abs(Ip[i] - Is[i]) / Is[i]);
+    EXPECT_LT(worst, tolerance);
+    if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+      std::cout << dim << "D: probe 0 parallel " << Tp[0] << " K serial " << Ts[0] << " K, largest interface difference " << worst << std::endl;
+  }
+} // namespace
+
+
+
+TEST(MouldParallel, TwoRanksMatchSerialTheta2d)
+{
+  expect_same_answers<2>(ledger_case(2), 10, 1., 1e-8);
+}
+
+
+
+TEST(MouldParallel, TwoRanksMatchSerialTheta3d)
+{
+  expect_same_answers<3>(ledger_case(3), 4, 2., 1e-8);
+}
+
+
+
+TEST(MouldParallel, TwoRanksMatchSerialArkode2d)
+{
+  // ARKODE adapts its step from norms that round differently on 2 ranks;
+  // the answers agree to its tolerance, not to round-off.
+  MouldSettings s = ledger_case(2);
+  s.boundaries.erase(s.boundaries.begin());
+  s.boundaries[0].emissivity  = 0.;
+  s.materials                 = {{"mould", constant_material("sand", 1600., 0.6, 1000.)}};
+  s.time_scheme               = TimeScheme::arkode;
+  s.arkode_relative_tolerance = 1e-8;
+  s.arkode_absolute_tolerance = 1e-6;
+  expect_same_answers<2>(s, 8, 0.5, 1e-6);
+}
+
+
+
+TEST(MouldParallel, InterfaceHeatAndLedgerOnTwoRanks)
+{
+  MouldSettings s = ledger_case(2);
+  s.cavity_condition.type = BoundaryType::adiabatic;
+  MouldSolver<2> solver(s, MPI_COMM_WORLD);
+  const double   e0 = solver.stored_energy();
+  std::vector<double> heat(solver.interface_points().size());
+  for (unsigned int i = 0; i < heat.size(); ++i)
+    heat[i] = 1e5 * solver.interface_weights()[i] * (1. + std::cos(0.3 * i));
+  solver.set_interface_heat(heat);
+  solver.advance(1.);
+  solver.advance(1.);
+  const double de = solver.stored_energy() - e0;
+  EXPECT_NEAR(de, solver.boundary_heat_inflow(), 1e-9 * std::abs(de));
+}
+
+
+
+TEST(MouldParallel, WritesPvtuRecordAndPieces)
+{
+  MouldSolver<2>    solver(ledger_case(2), MPI_COMM_WORLD);
+  const std::string dir = std::string(SPHCAST_TEST_OUTPUT_DIR) + "/mould_mpi_output";
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    std::filesystem::create_directories(dir);
+  MPI_Barrier(MPI_COMM_WORLD);
+  const std::string record = solver.write_output(dir, 7);
+  EXPECT_EQ(record, "mould_00007.pvtu");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/mould_00007.pvtu"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/mould_00007.0000.vtu"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/mould_00007.0001.vtu"));
+}
+
+
+
+TEST(MouldParallel, MeshErrorsReachEveryRank)
+{
+  MouldSettings s       = ledger_case(2);
+  s.boundaries[0].names = {"chimney"};
+  EXPECT_THROW(MouldSolver<2>(s, MPI_COMM_WORLD), sphcast::InputError);
+}

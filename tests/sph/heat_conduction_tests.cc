@@ -1,0 +1,272 @@
+// SPH conduction, seed eq. (24) (Cleary & Monaghan 1999): pair law,
+// consistency on a lattice, slab series solution with convergence order,
+// 2D square, composite wall with a conductivity ratio of 100.
+#include "heat_test_scenes.h"
+
+#include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
+#include <limits>
+#include <sphcast/sph/heat_conduction_cleary1999.h>
+#include <sphcast/sph/thermal_solver.h>
+#include <vector>
+
+using namespace sphcast::sph;
+using namespace sphcast::sph::heat_test;
+
+namespace
+{
+  MeltProperties
+  constant_material(const double rho, const double k, const double c)
+  {
+    MeltProperties m;
+    m.name          = "constant";
+    m.density       = rho;
+    m.conductivity  = ThermalPropertyTable(k);
+    m.specific_heat = ThermalPropertyTable(c);
+    return m;
+  }
+
+  HeatSettings
+  slab_settings(const double T0, const double T_w)
+  {
+    HeatSettings s;
+    s.enabled             = true;
+    s.initial_temperature = T0;
+    s.melt                = constant_material(2500., 100., 1000.);
+    s.wall.type           = ThermalWallType::fixed_temperature;
+    s.wall.temperature    = T_w;
+    return s;
+  }
+
+  /// Max and L2 error of theta in a slab strip of @p n particles across at
+  /// alpha t/l^2 = @p fo.
+  std::pair<double, double>
+  slab_error(const unsigned int n, const double fo)
+  {
+    const double       T0 = 400., T_w = 300., l = 0.1;
+    Strip<2>           strip(l, n, 2500.);
+    const HeatSettings s = slab_settings(T0, T_w);
+    ThermalSolver<2>   solver(s, strip.h);
+    solver.initialise(strip.particles);
+    const double alpha = 100. / (2500. * 1000.);
+    run_to(solver, strip.particles, strip.cells, fo * l * l / alpha);
+    double       e_max = 0., e2 = 0.;
+    unsigned int count = 0;
+    for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
+      if (strip.particles.kind[i] == ParticleKind::fluid)
+        {
+          const double x = strip.particles.position[i][0];
+          const double theta =
+            (strip.particles.temperature[i] - T_w) / (T0 - T_w);
+          const double e =
+            std::abs(theta - slab_theta(x, solver.time(), alpha, l));
+          e_max = std::max(e_max, e);
+          e2 += e * e;
+          ++count;
+        }
+    return {e_max, std::sqrt(e2 / count)};
+  }
+} // namespace
+
+
+
+TEST(HeatConductionPairLaw, HarmonicMeanSeriesAndSymmetry)
+{
+  // Twice the harmonic mean, symmetric, zero when a side does not conduct.
+  EXPECT_DOUBLE_EQ(pair_conductance_cleary1999(2., 2.), 4.);
+  EXPECT_DOUBLE_EQ(pair_conductance_cleary1999(1., 100.), 400. / 101.);
+  EXPECT_EQ(pair_conductance_cleary1999(0., 5.), 0.);
+  EXPECT_EQ(pair_conductance_cleary1999(3.7, 0.19),
+            pair_conductance_cleary1999(0.19, 3.7));
+  const double inf = std::numeric_limits<double>::infinity();
+  // Series law: perfect contact is eq. (24); a held partner is 4 k_i.
+  EXPECT_DOUBLE_EQ(series_pair_conductance(1., 100., inf, 0.),
+                   pair_conductance_cleary1999(1., 100.));
+  EXPECT_DOUBLE_EQ(series_pair_conductance(90., inf, inf, 0.), 360.);
+  // Resistance-dominated limit: K -> 2 h d_n.
+  EXPECT_NEAR(series_pair_conductance(1e9, inf, 50., 1e-3) / (2. * 50. * 1e-3),
+              1.,
+              1e-9);
+  EXPECT_EQ(series_pair_conductance(90., inf, 5000., 0.), 0.);
+  // The pair heat rate is antisymmetric to the last bit.
+  const double q_ij =
+    pair_heat_rate(1e-6, 2e-6, 3.3, 612.1, 587.3, 1.1e-3, -7e9, 1.7e-8);
+  const double q_ji =
+    pair_heat_rate(2e-6, 1e-6, 3.3, 587.3, 612.1, 1.1e-3, -7e9, 1.7e-8);
+  EXPECT_EQ(q_ij, -q_ji);
+  EXPECT_LT(q_ij, 0.); // hot i loses heat
+}
+
+
+
+TEST(HeatConductionLattice, QuadraticFieldGivesLaplacian)
+{
+  // T = T0 + a x^2 + b y^2: dH/dt = k (2a + 2b)/rho in the interior, within
+  // the lattice moment of the sum at h = 1.3 dp (0.02 %) plus round-off.
+  Box<2>       box(0.05, 30, 2500.);
+  HeatSettings s = slab_settings(400., 300.);
+  s.wall.type    = ThermalWallType::adiabatic;
+  ThermalSolver<2> solver(s, box.h);
+  solver.initialise(box.particles);
+  const double a = 2e4, b = -7e3;
+  for (std::size_t i = 0; i < box.particles.n_particles(); ++i)
+    {
+      const auto &x = box.particles.position[i];
+      solver.set_temperature(box.particles,
+                             i,
+                             400. + a * x[0] * x[0] + b * x[1] * x[1]);
+    }
+  // Conducting walls so that the walls carry the quadratic field too.
+  solver.set_wall_type(1, ThermalWallType::conducting, 0.);
+  solver.set_material(1, EnthalpyModel(s.melt));
+  for (std::size_t i = 0; i < box.particles.n_particles(); ++i)
+    {
+      const auto &x = box.particles.position[i];
+      solver.set_temperature(box.particles,
+                             i,
+                             400. + a * x[0] * x[0] + b * x[1] * x[1]);
+    }
+  solver.compute_rates(box.particles, box.cells);
+  const double exact = 100. * (2. * a + 2. * b) / 2500.;
+  double       worst = 0.;
+  for (std::size_t i = 0; i < box.particles.n_particles(); ++i)
+    if (box.particles.kind[i] == ParticleKind::fluid)
+      worst =
+        std::max(worst, std::abs(box.particles.enthalpy_rate[i] / exact - 1.));
+  EXPECT_LT(worst, 2e-3);
+}
+
+
+
+TEST(HeatConductionSlab, StripMatchesSeriesWithinOnePercent)
+{
+  // DESIGN.md §3 slab, 40 particles across, at alpha t/l^2 = 0.02 and 0.1.
+  for (const double fo : {0.02, 0.1})
+    {
+      const auto [e_max, e_l2] = slab_error(40, fo);
+      std::printf("slab n=40 Fo=%.2f: max error %.4e, L2 error %.4e\n",
+                  fo,
+                  e_max,
+                  e_l2);
+      EXPECT_LT(e_max, 0.01) << "Fo = " << fo;
+    }
+}
+
+
+
+TEST(HeatConductionSlab, ConvergenceOrder)
+{
+  // First order is what the boundary treatment gives with h/dp fixed: the
+  // wall pairs are exact in total flux for a linear profile but not
+  // particle by particle in the 2h layer next to the wall (the interior sum
+  // is second order). 20 particles across is still pre-asymptotic.
+  std::vector<unsigned int> n = {40, 80, 160};
+  std::vector<double>       e;
+  for (const unsigned int k : n)
+    {
+      e.push_back(slab_error(k, 0.05).second);
+      std::printf("slab Fo=0.05 n=%u: L2 error %.4e\n", k, e.back());
+    }
+  // Least-squares slope of log e against log dp.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < n.size(); ++i)
+    {
+      const double x = std::log(1. / n[i]), y = std::log(e[i]);
+      sx += x, sy += y, sxx += x * x, sxy += x * y;
+    }
+  const double order = (n.size() * sxy - sx * sy) / (n.size() * sxx - sx * sx);
+  std::printf("slab convergence order %.3f\n", order);
+  EXPECT_GT(order, 0.85);
+  EXPECT_LT(e.back(), 1e-3);
+}
+
+
+
+TEST(HeatConductionSlab, SquareMatchesProductSeries)
+{
+  // 2D square, walls at T_w on all four sides: theta = theta(x) theta(y).
+  const double     T0 = 400., T_w = 300., l = 0.1;
+  Box<2>           box(l, 40, 2500.);
+  ThermalSolver<2> solver(slab_settings(T0, T_w), box.h);
+  solver.initialise(box.particles);
+  const double alpha = 100. / (2500. * 1000.);
+  run_to(solver, box.particles, box.cells, 0.03 * l * l / alpha);
+  double e_max = 0.;
+  for (std::size_t i = 0; i < box.particles.n_particles(); ++i)
+    if (box.particles.kind[i] == ParticleKind::fluid)
+      {
+        const auto  &x     = box.particles.position[i];
+        const double exact = slab_theta(x[0], solver.time(), alpha, l) *
+                             slab_theta(x[1], solver.time(), alpha, l);
+        e_max =
+          std::max(e_max,
+                   std::abs((box.particles.temperature[i] - T_w) / (T0 - T_w) -
+                            exact));
+      }
+  std::printf("square n=40 Fo=0.03: max error %.4e\n", e_max);
+  EXPECT_LT(e_max, 0.01);
+}
+
+
+
+TEST(HeatConductionCompositeWall, SteadyStateWithConductivityRatio100)
+{
+  // Two SPH materials, k1 = 1 and k2 = 100 W/mK, each half of the strip,
+  // walls at 400 K (left) and 300 K (right). Same diffusivity on both
+  // sides, so the transient dies at the same rate everywhere.
+  const double L = 0.04, T_L = 400., T_R = 300., k1 = 1., k2 = 100.;
+  Strip<2>     strip(L, 40, 2500., 8, 3, 0.5 * L, 2500.);
+  HeatSettings s = slab_settings(T_L, T_L);
+  s.melt         = constant_material(2500., k1, 1000.);
+  ThermalSolver<2> solver(s, strip.h);
+  solver.set_material(2, EnthalpyModel(constant_material(2500., k2, 1e5)));
+  solver.initialise(strip.particles);
+  auto &p = strip.particles;
+  for (std::size_t i = 0; i < p.n_particles(); ++i)
+    if (p.position[i][0] > L)
+      solver.set_temperature(p, i, T_R);
+  solver.restart_ledger(p);
+  const double alpha = k1 / (2500. * 1000.);
+  run_to(solver, p, strip.cells, 2. * L * L / alpha);
+
+  // Exact: series resistances.
+  const double q_exact = (T_L - T_R) / (0.5 * L / k1 + 0.5 * L / k2);
+  const double T_int   = T_L - q_exact * 0.5 * L / k1;
+  // Least-squares line through the particles of each material, away
+  // from the interface and the walls (2h).
+  auto fit = [&](const unsigned int mat, double &slope, double &offset) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0, n = 0;
+    for (std::size_t i = 0; i < p.n_particles(); ++i)
+      {
+        const double x = p.position[i][0];
+        if (p.kind[i] == ParticleKind::wall || p.material[i] != mat ||
+            std::abs(x - 0.5 * L) < 2. * strip.h || x < 2. * strip.h ||
+            x > L - 2. * strip.h)
+          continue;
+        sx += x, sy += p.temperature[i], sxx += x * x,
+          sxy += x * p.temperature[i], n += 1;
+      }
+    slope  = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    offset = (sy - slope * sx) / n;
+  };
+  double s1, o1, s2, o2;
+  fit(0, s1, o1);
+  fit(2, s2, o2);
+  const double q1 = -k1 * s1, q2 = -k2 * s2;
+  const double T_int1 = o1 + s1 * 0.5 * L, T_int2 = o2 + s2 * 0.5 * L;
+  std::printf("composite: q1/q = %.5f, q2/q = %.5f, interface T %.4f / %.4f "
+              "(exact %.4f), wall heat rate %.3e W/m\n",
+              q1 / q_exact,
+              q2 / q_exact,
+              T_int1,
+              T_int2,
+              T_int,
+              solver.wall_heat_rate());
+  EXPECT_NEAR(q1 / q_exact, 1., 0.01);
+  EXPECT_NEAR(q2 / q_exact, 1., 0.01);
+  EXPECT_NEAR((T_int1 - T_int) / (T_L - T_R), 0., 0.01);
+  EXPECT_NEAR((T_int2 - T_int) / (T_L - T_R), 0., 0.01);
+  // Steady: what enters on the left leaves on the right.
+  EXPECT_LT(std::abs(solver.wall_heat_rate()) / (q_exact * 8 * strip.dp), 1e-3);
+}

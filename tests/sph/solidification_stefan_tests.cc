@@ -1,0 +1,193 @@
+// One-phase Stefan (St = 0.1, 1) and two-phase Neumann solidification of a
+// pure metal by the enthalpy method, DESIGN.md §3.
+#include "heat_test_scenes.h"
+
+#include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
+#include <sphcast/sph/thermal_solver.h>
+
+using namespace sphcast::sph;
+using namespace sphcast::sph::heat_test;
+
+namespace
+{
+  constexpr double rho = 2500., c = 1000., T_m = 933.47;
+
+  /// Pure metal with k_s below and k_l above the melting point.
+  MeltProperties
+  pure_metal(const double k_s, const double k_l)
+  {
+    MeltProperties m;
+    m.name          = "pure";
+    m.density       = rho;
+    m.conductivity  = ThermalPropertyTable({T_m, T_m}, {k_s, k_l});
+    m.specific_heat = ThermalPropertyTable(c);
+    return m;
+  }
+
+  HeatSettings
+  stefan_settings(const double L,
+                  const double T_w,
+                  const double T0,
+                  const double k_s,
+                  const double k_l)
+  {
+    HeatSettings s;
+    s.enabled                             = true;
+    s.initial_temperature                 = T0;
+    s.melt                                = pure_metal(k_s, k_l);
+    s.wall.type                           = ThermalWallType::fixed_temperature;
+    s.wall.temperature                    = T_w;
+    s.solidification.enabled              = true;
+    s.solidification.solidus_temperature  = T_m;
+    s.solidification.liquidus_temperature = T_m;
+    s.solidification.latent_heat          = L;
+    s.solidification.freeze_at_coherency  = false;
+    return s;
+  }
+
+  /// Solid thickness sum V f_s / width [m] of a strip.
+  double
+  solid_thickness(const Strip<2> &strip, const unsigned int n_y)
+  {
+    double v = 0.;
+    for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
+      if (strip.particles.kind[i] != ParticleKind::wall)
+        v += strip.particles.mass[i] / strip.particles.density[i] *
+             strip.particles.solid_fraction[i];
+    return v / (n_y * strip.dp);
+  }
+
+  /// Relative front error of the one-phase Stefan problem at s = 0.25 l
+  /// and 0.5 l, n particles across l = 0.1 m.
+  std::pair<double, double>
+  stefan_error(const double St, const unsigned int n)
+  {
+    const double l = 0.1, T_w = T_m - 100., k = 100.;
+    const double L = c * (T_m - T_w) / St, alpha = k / (rho * c);
+    const double lambda = stefan_lambda(St);
+    Strip<2>     strip(l, n, rho);
+    // The far end (x > l) is adiabatic: the liquid at T_m carries no heat.
+    for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
+      if (strip.particles.position[i][0] > l)
+        strip.particles.material[i] = 3;
+    ThermalSolver<2> solver(stefan_settings(L, T_w, T_m, k, k), strip.h);
+    solver.set_wall_type(3, ThermalWallType::adiabatic, 0.);
+    solver.initialise(strip.particles);
+    double       errors[2];
+    const double fractions[2] = {0.25, 0.5};
+    for (int q = 0; q < 2; ++q)
+      {
+        const double s_exact = fractions[q] * l;
+        const double t       = std::pow(s_exact / (2. * lambda), 2) / alpha;
+        run_to(solver, strip.particles, strip.cells, t);
+        errors[q] = solid_thickness(strip, 8) / s_exact - 1.;
+      }
+    return {errors[0], errors[1]};
+  }
+} // namespace
+
+
+
+TEST(SolidificationStefan, TranscendentalRootsMatchDesignTable)
+{
+  EXPECT_NEAR(stefan_lambda(0.1), 0.220016, 1e-6);
+  EXPECT_NEAR(stefan_lambda(0.25), 0.340082, 1e-6);
+  EXPECT_NEAR(stefan_lambda(0.5), 0.464786, 1e-6);
+  EXPECT_NEAR(stefan_lambda(1.0), 0.620063, 1e-6);
+  // Neumann with a liquid at the melting point is the one-phase problem.
+  EXPECT_NEAR(neumann_lambda(1., 1., 1., 1., 1000., 1e5, T_m, T_m, T_m - 100.),
+              stefan_lambda(1.0),
+              1e-9);
+}
+
+
+
+TEST(SolidificationStefan, OnePhaseFrontWithinThreePercent)
+{
+  for (const double St : {0.1, 1.0})
+    {
+      const auto [e25, e50] = stefan_error(St, 40);
+      std::printf(
+        "Stefan St=%.1f n=40: front error %.4f at s=l/4, %.4f at s=l/2\n",
+        St,
+        e25,
+        e50);
+      EXPECT_LT(std::abs(e25), 0.03) << "St = " << St;
+      EXPECT_LT(std::abs(e50), 0.03) << "St = " << St;
+    }
+}
+
+
+
+TEST(SolidificationStefan, OnePhaseErrorFallsWithResolution)
+{
+  for (const double St : {0.1, 1.0})
+    {
+      // First order, like the slab: halving dp must at least cut the error
+      // by a factor 1.6.
+      const double e10 = std::abs(stefan_error(St, 10).second);
+      const double e20 = std::abs(stefan_error(St, 20).second);
+      std::printf("Stefan St=%.1f: |error| at s=l/2: n=10 %.4f, n=20 %.4f\n",
+                  St,
+                  e10,
+                  e20);
+      EXPECT_LT(e20, e10 / 1.6);
+    }
+}
+
+
+
+TEST(SolidificationNeumann, TwoPhaseFrontAndTemperatures)
+{
+  // k_s = 100, k_l = 50 W/mK, liquid 50 K superheated, wall 100 K below
+  // T_m, St = 1. Semi-infinite: the far end is held at T0, far beyond the
+  // thermal layer of the liquid.
+  const double k_s = 100., k_l = 50., T_w = T_m - 100., T0 = T_m + 50.;
+  const double L = 1e5, l = 0.2;
+  const double alpha_s = k_s / (rho * c), alpha_l = k_l / (rho * c);
+  const double lambda =
+    neumann_lambda(k_s, k_l, alpha_s, alpha_l, c, L, T0, T_m, T_w);
+  Strip<2> strip(l, 80, rho);
+  for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
+    if (strip.particles.position[i][0] > l)
+      strip.particles.material[i] = 3;
+  ThermalSolver<2> solver(stefan_settings(L, T_w, T0, k_s, k_l), strip.h);
+  solver.set_wall_type(3, ThermalWallType::fixed_temperature, 0.);
+  solver.initialise(strip.particles);
+  for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
+    if (strip.particles.material[i] == 3)
+      solver.set_temperature(strip.particles, i, T0);
+  solver.restart_ledger(strip.particles);
+
+  const double s_exact = 0.04;
+  const double t       = std::pow(s_exact / (2. * lambda), 2) / alpha_s;
+  run_to(solver, strip.particles, strip.cells, t);
+  const double s_sph = solid_thickness(strip, 8);
+
+  const double nu  = std::sqrt(alpha_s / alpha_l);
+  double       e_T = 0.;
+  for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
+    if (strip.particles.kind[i] == ParticleKind::fluid)
+      {
+        const double x = strip.particles.position[i][0];
+        const double T_exact =
+          x < s_exact ?
+            T_w + (T_m - T_w) * std::erf(x / (2. * std::sqrt(alpha_s * t))) /
+                    std::erf(lambda) :
+            T0 - (T0 - T_m) * std::erfc(x / (2. * std::sqrt(alpha_l * t))) /
+                   std::erfc(lambda * nu);
+        e_T = std::max(e_T, std::abs(strip.particles.temperature[i] - T_exact));
+      }
+  std::printf("Neumann lambda=%.6f: front %.5f m vs %.5f m (error %.4f), "
+              "max |T error| %.3f K of %.0f K\n",
+              lambda,
+              s_sph,
+              s_exact,
+              s_sph / s_exact - 1.,
+              e_T,
+              T0 - T_w);
+  EXPECT_NEAR(s_sph / s_exact, 1., 0.03);
+  EXPECT_LT(e_T / (T0 - T_w), 0.03);
+}
