@@ -1,26 +1,17 @@
 #include "case_input.h"
 
 #include "coupling_parameters.h"
+#include "heat_parameters.h"
+#include "sph_parameters.h"
 
 #include <sphcast/common/input_error.h>
+#include <sphcast/fem/mould_settings.h>
 
 #include <deal.II/base/exceptions.h>
 
 #include <fstream>
 #include <sstream>
 
-#if __has_include("sph_parameters.h")
-#  include "sph_parameters.h"
-#  define SPHCAST_HAVE_SPH_PARAMETERS
-#endif
-#if __has_include("heat_parameters.h")
-#  include "heat_parameters.h"
-#  define SPHCAST_HAVE_HEAT_PARAMETERS
-#endif
-#if __has_include(<sphcast/fem/mould_settings.h>)
-#  include <sphcast/fem/mould_settings.h>
-#  define SPHCAST_HAVE_MOULD_PARAMETERS
-#endif
 
 namespace sphcast
 {
@@ -98,19 +89,13 @@ namespace sphcast
                       "ledger CSV series [s]; 0 writes every step.");
     prm.leave_subsection();
 
-#ifdef SPHCAST_HAVE_SPH_PARAMETERS
     if (kind == CaseKind::run)
-      declare_sph_parameters(prm);
-#endif
-#ifdef SPHCAST_HAVE_HEAT_PARAMETERS
-    if (kind == CaseKind::run)
-      declare_heat_parameters(prm);
-#endif
-#ifdef SPHCAST_HAVE_MOULD_PARAMETERS
+      {
+        declare_sph_parameters(prm);
+        declare_heat_parameters(prm);
+        declare_coupling_parameters(prm);
+      }
     fem::declare_mould_parameters(prm, kind == CaseKind::mould);
-#endif
-    if (kind == CaseKind::run)
-      declare_coupling_parameters(prm);
   }
 
   void

@@ -1,15 +1,16 @@
 #include "commands.h"
 
 #include "case_input.h"
+#include "mould_command.h"
 
 #include <sphcast/common/input_error.h>
 
-#include <iostream>
+#include <nlohmann/json.hpp>
 
-#if __has_include("mould_command.h")
-#  include "mould_command.h"
-#  define SPHCAST_HAVE_MOULD_COMMAND
-#endif
+#include <functional>
+#include <iostream>
+#include <sstream>
+
 
 namespace sphcast
 {
@@ -55,7 +56,35 @@ ParaView series (*.pvd) in the output directory.
     dealii::ParameterHandler prm;
     declare_case_parameters(prm,
                             which == "run" ? CaseKind::run : CaseKind::mould);
-    prm.print_parameters(std::cout, dealii::ParameterHandler::Text);
+    // deal.II's JSON listing has, per entry, the default, the pattern and
+    // the documentation; print them as one readable block per parameter.
+    std::ostringstream json;
+    prm.print_parameters(json, dealii::ParameterHandler::JSON);
+    const nlohmann::json tree = nlohmann::json::parse(json.str());
+    std::cout << "Parameters of `sphcast " << which
+              << "` (Section/Name = default; allowed values; documentation)\n";
+    std::function<void(const nlohmann::json &, const std::string &)> walk =
+      [&](const nlohmann::json &node, const std::string &path) {
+        for (auto it = node.begin(); it != node.end(); ++it)
+          {
+            const std::string name = path.empty() ? it.key() : path + "/" + it.key();
+            if (!it->is_object())
+              continue;
+            if (it->contains("value") && (*it)["value"].is_string())
+              {
+                const auto &e = *it;
+                std::cout << "\n" << name << " = "
+                          << e.value("default_value", e["value"].get<std::string>())
+                          << "\n    allowed: "
+                          << e.value("pattern_description", std::string("?"))
+                          << "\n    " << e.value("documentation", std::string())
+                          << "\n";
+              }
+            else
+              walk(*it, name);
+          }
+      };
+    walk(tree, "");
     return 0;
   }
 
@@ -79,11 +108,7 @@ ParaView series (*.pvd) in the output directory.
       return run_scene_command(command_line);
     if (c == "mould")
       {
-#ifdef SPHCAST_HAVE_MOULD_COMMAND
-        return run_mould_command(command_line);
-#else
-        throw std::runtime_error("this build has no mould solver");
-#endif
+      return run_mould_command(command_line);
       }
     if (c == "verify")
       return run_verify_command(command_line);

@@ -5,20 +5,18 @@
 #include "case_input.h"
 #include "run_output.h"
 
+#include <cmath>
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+#include <filesystem>
+#include <iostream>
+#include <memory>
 #include <sphcast/common/atomic_file.h>
 #include <sphcast/common/input_error.h>
 #include <sphcast/common/progress.h>
 #include <sphcast/fem/mould_settings.h>
 #include <sphcast/fem/mould_solver.h>
-
-#include <deal.II/base/data_out_base.h>
-#include <deal.II/base/mpi.h>
-#include <deal.II/base/parameter_handler.h>
-
-#include <cmath>
-#include <filesystem>
-#include <iostream>
-#include <memory>
 #include <sstream>
 
 namespace sphcast
@@ -41,8 +39,8 @@ namespace sphcast
     std::vector<std::string>
     physics_of(const fem::MouldSettings &s)
     {
-      std::vector<std::string> p = {"mould_conduction"};
-      bool nonlinear = false;
+      std::vector<std::string> p         = {"mould_conduction"};
+      bool                     nonlinear = false;
       for (const auto &m : s.materials)
         nonlinear = nonlinear || !m.second.is_linear();
       if (nonlinear)
@@ -54,9 +52,12 @@ namespace sphcast
           for (auto &c : name)
             if (c == ' ')
               c = '_';
-          if (b.type != fem::BoundaryType::adiabatic && std::find(p.begin(), p.end(), name) == p.end())
+          if (b.type != fem::BoundaryType::adiabatic &&
+              std::find(p.begin(), p.end(), name) == p.end())
             p.push_back(name);
-          radiation = radiation || (b.emissivity > 0. && b.type != fem::BoundaryType::temperature && b.type != fem::BoundaryType::heat_flux);
+          radiation = radiation || (b.emissivity > 0. &&
+                                    b.type != fem::BoundaryType::temperature &&
+                                    b.type != fem::BoundaryType::heat_flux);
         }
       if (radiation && std::find(p.begin(), p.end(), "radiation") == p.end())
         p.emplace_back("radiation");
@@ -64,7 +65,8 @@ namespace sphcast
         p.emplace_back("die_cycling");
       else if (s.cavity_condition.type == fem::BoundaryType::melt_contact)
         p.emplace_back("melt_contact_ihtc");
-      p.emplace_back(s.time_scheme == fem::TimeScheme::arkode ? "arkode" : "theta_scheme");
+      p.emplace_back(s.time_scheme == fem::TimeScheme::arkode ? "arkode" :
+                                                                "theta_scheme");
       if (s.adaptive_refinement)
         p.emplace_back("adaptive_refinement");
       return p;
@@ -72,13 +74,13 @@ namespace sphcast
 
     template <int dim>
     int
-    run_mould(dealii::ParameterHandler  &prm,
-              const CommandLine         &cl,
-              const std::string         &file,
+    run_mould(dealii::ParameterHandler &prm,
+              const CommandLine        &cl,
+              const std::string        &file,
               const fem::MouldSettings &settings)
     {
-      const MPI_Comm     comm = MPI_COMM_WORLD;
-      const bool         root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+      const MPI_Comm comm = MPI_COMM_WORLD;
+      const bool     root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
       prm.enter_subsection("Time");
       double       end_time = prm.get_double("End time");
       const double max_step = prm.get_double("Time step");
@@ -88,7 +90,10 @@ namespace sphcast
       const double probe_interval = prm.get_double("Probe interval");
       prm.leave_subsection();
       if (!(max_step > 0.))
-        throw InputError(file, "Time/Time step", "the mould solver needs a positive time step", "> 0 [s]");
+        throw InputError(file,
+                         "Time/Time step",
+                         "the mould solver needs a positive time step",
+                         "> 0 [s]");
       const bool   cycling = settings.n_cycles > 0;
       const double period  = settings.cycle_period();
       if (cycling)
@@ -108,35 +113,49 @@ namespace sphcast
           out = std::make_unique<RunOutput>(directory, case_name);
           out->write_parameters(prm);
           std::ostringstream s;
-          s << "sphcast mould " << file << ": " << dim << "D, " << solver.n_cells() << " cells, " << solver.n_dofs() << " DoFs (Q" << settings.fe_degree << "), "
+          s << "sphcast mould " << file << ": " << dim << "D, "
+            << solver.n_cells() << " cells, " << solver.n_dofs() << " DoFs (Q"
+            << settings.fe_degree << "), "
             << dealii::Utilities::MPI::n_mpi_processes(comm) << " MPI rank(s), "
-            << (settings.time_scheme == fem::TimeScheme::arkode ? "ARKODE" : "theta = " + std::to_string(settings.theta)) << ", dt = " << max_step << " s, end "
-            << end_time << " s";
+            << (settings.time_scheme == fem::TimeScheme::arkode ?
+                  "ARKODE" :
+                  "theta = " + std::to_string(settings.theta))
+            << ", dt = " << max_step << " s, end " << end_time << " s";
           if (cycling)
-            s << " (" << settings.n_cycles << " die cycles of " << period << " s; Time/End time is not used)";
+            s << " (" << settings.n_cycles << " die cycles of " << period
+              << " s; Time/End time is not used)";
           s << ", output in " << directory;
           out->log(s.str());
         }
       MPI_Barrier(comm);
 
-      const auto               names = solver.probe_names();
+      const auto               names         = solver.probe_names();
       std::vector<std::string> probe_columns = {"time_s"};
       for (const auto &n : names)
         probe_columns.push_back(n + "_C");
       CsvSeries *probes = root ? &out->csv("probes", probe_columns) : nullptr;
-      CsvSeries *ledger = root ? &out->csv("ledger", {"time_s", "stored_energy_J", "boundary_inflow_J", "balance_error_J", "cg_iterations", "nonlinear_iterations"}) : nullptr;
+      CsvSeries *ledger = root ? &out->csv("ledger",
+                                           {"time_s",
+                                            "stored_energy_J",
+                                            "boundary_inflow_J",
+                                            "balance_error_J",
+                                            "cg_iterations",
+                                            "nonlinear_iterations"}) :
+                                 nullptr;
       CsvSeries *cycles_csv = nullptr;
       if (root && cycling)
         {
-          std::vector<std::string> columns = {"cycle", "time_s", "max_change_K"};
+          std::vector<std::string> columns = {"cycle",
+                                              "time_s",
+                                              "max_change_K"};
           for (const auto &n : names)
             columns.push_back(n + "_C");
           cycles_csv = &out->csv("cycles", columns);
         }
 
-      const double e0 = solver.stored_energy();
+      const double e0     = solver.stored_energy();
       auto         record = [&]() {
-        const auto T  = solver.probe_temperatures();
+        const auto   T = solver.probe_temperatures();
         const double e = solver.stored_energy();
         if (root)
           {
@@ -144,19 +163,30 @@ namespace sphcast
             for (const double v : T)
               row.push_back(v - 273.15);
             probes->add_row(row);
-            ledger->add_row({solver.time(), e - e0, solver.boundary_heat_inflow(), (e - e0) - solver.boundary_heat_inflow(), double(solver.last_linear_iterations()), double(solver.last_nonlinear_iterations())});
+            ledger->add_row({solver.time(),
+                             e - e0,
+                             solver.boundary_heat_inflow(),
+                             (e - e0) - solver.boundary_heat_inflow() -
+                               solver.source_heat() -
+                               solver.refinement_energy_change(),
+                             double(solver.last_linear_iterations()),
+                             double(solver.last_nonlinear_iterations())});
           }
         return e;
       };
 
       std::vector<std::pair<double, std::string>> records;
-      auto write_fields = [&]() {
+      auto                                        write_fields = [&]() {
         if (!settings.write_fields)
           return;
         const std::string name = solver.write_output(directory, records.size());
         records.emplace_back(solver.time(), name);
         if (root)
-          write_file_atomically((std::filesystem::path(directory) / "mould.pvd").string(), [&](std::ostream &o) { dealii::DataOutBase::write_pvd_record(o, records); });
+          write_file_atomically(
+            (std::filesystem::path(directory) / "mould.pvd").string(),
+            [&](std::ostream &o) {
+              dealii::DataOutBase::write_pvd_record(o, records);
+            });
       };
       record();
       write_fields();
@@ -164,10 +194,10 @@ namespace sphcast
       std::unique_ptr<Progress> progress;
       if (root)
         progress = std::make_unique<Progress>(end_time, case_name, std::cout);
-      double        next_field = field_interval > 0 ? field_interval : 1e300;
-      double        next_probe = probe_interval;
-      unsigned long steps      = 0;
-      std::string   failure;
+      double         next_field = field_interval > 0 ? field_interval : 1e300;
+      double         next_probe = probe_interval;
+      unsigned long  steps      = 0;
+      std::string    failure;
       nlohmann::json cycle_results = nlohmann::json::array();
       std::vector<double> previous_cycle;
       double              last_change = -1.;
@@ -196,45 +226,57 @@ namespace sphcast
               ++steps;
               if (root)
                 progress->update(solver.time(), steps);
-              if (solver.time() >= next_probe - eps || solver.time() >= end_time - eps)
+              if (solver.time() >= next_probe - eps ||
+                  solver.time() >= end_time - eps)
                 {
                   const double e = record();
                   if (!std::isfinite(e))
                     {
-                      failure = "non-finite mould temperature at t = " + std::to_string(solver.time()) + " s";
+                      failure = "non-finite mould temperature at t = " +
+                                std::to_string(solver.time()) + " s";
                       break;
                     }
                   while (next_probe <= solver.time() + eps)
                     next_probe += probe_interval > 0 ? probe_interval : 1e300;
                 }
-              if (cycling && std::abs(solver.time() - (cycle + 1) * period) < eps)
+              if (cycling &&
+                  std::abs(solver.time() - (cycle + 1) * period) < eps)
                 {
                   ++cycle;
                   const auto     T = solver.probe_temperatures();
                   nlohmann::json c;
-                  c["cycle"]  = cycle;
-                  c["time_s"] = solver.time();
+                  c["cycle"]    = cycle;
+                  c["time_s"]   = solver.time();
                   double change = 0.;
                   for (unsigned int i = 0; i < T.size(); ++i)
                     {
                       c["probes_C"][names[i]] = T[i] - 273.15;
                       if (!previous_cycle.empty())
-                        change = std::max(change, std::abs(T[i] - previous_cycle[i]));
+                        change =
+                          std::max(change, std::abs(T[i] - previous_cycle[i]));
                     }
-                  c["max_change_K"] = previous_cycle.empty() ? nlohmann::json(nullptr) : nlohmann::json(change);
+                  c["max_change_K"] = previous_cycle.empty() ?
+                                        nlohmann::json(nullptr) :
+                                        nlohmann::json(change);
                   if (!previous_cycle.empty())
                     last_change = change;
                   cycle_results.push_back(c);
                   if (root)
                     {
-                      std::vector<double> row = {double(cycle), solver.time(), previous_cycle.empty() ? std::nan("") : change};
+                      std::vector<double> row = {double(cycle),
+                                                 solver.time(),
+                                                 previous_cycle.empty() ?
+                                                   std::nan("") :
+                                                   change};
                       for (const double v : T)
                         row.push_back(v - 273.15);
                       cycles_csv->add_row(row);
                       std::ostringstream s;
-                      s << "cycle " << cycle << " ends at " << solver.time() << " s";
+                      s << "cycle " << cycle << " ends at " << solver.time()
+                        << " s";
                       if (!previous_cycle.empty())
-                        s << ": largest probe change from the previous cycle " << change << " K";
+                        s << ": largest probe change from the previous cycle "
+                          << change << " K";
                       out->log(s.str());
                     }
                   previous_cycle = T;
@@ -255,11 +297,13 @@ namespace sphcast
         }
       if (root)
         progress->finish(solver.time(), steps);
-      if (failure.empty() && (records.empty() || records.back().first < solver.time()))
+      if (failure.empty() &&
+          (records.empty() || records.back().first < solver.time()))
         write_fields();
 
-      const double de   = solver.stored_energy() - e0;
-      const double q    = solver.boundary_heat_inflow() + solver.source_heat();
+      const double de = solver.stored_energy() - e0;
+      const double q  = solver.boundary_heat_inflow() + solver.source_heat() +
+                       solver.refinement_energy_change();
       const double norm = std::max(std::abs(de), std::abs(q));
       const auto   T    = solver.probe_temperatures();
       if (!root)
@@ -272,28 +316,36 @@ namespace sphcast
       s["status"]       = failure.empty() ? "completed" : "failed";
       if (!failure.empty())
         s["failure"] = failure;
-      s["end_time_s"]                     = solver.time();
-      s["steps"]                          = steps;
-      s["wall_time_s"]                    = wall;
-      s["particles"]                      = 0;
-      s["mould_dofs"]                     = solver.n_dofs();
-      s["mould_cells"]                    = solver.n_cells();
-      s["mpi_ranks"]                      = dealii::Utilities::MPI::n_mpi_processes(comm);
-      s["particle_steps_per_second"]      = 0;
-      s["dof_steps_per_second"]           = wall > 0 ? double(solver.n_dofs()) * steps / wall : 0.;
-      s["peak_memory_bytes"]              = peak_memory_bytes();
-      s["energy_balance_relative_error"]  = norm > 0 ? std::abs(de - q) / norm : 0.;
-      s["mass_balance_relative_error"]    = 0;
-      s["energy_ledger_J"]                = {{"stored_energy_change", de}, {"boundary_inflow", solver.boundary_heat_inflow()}, {"source", solver.source_heat()}};
-      s["physics"]                        = physics_of(settings);
-      nlohmann::json probe_json           = nlohmann::json::object();
+      s["end_time_s"]  = solver.time();
+      s["steps"]       = steps;
+      s["wall_time_s"] = wall;
+      s["particles"]   = 0;
+      s["mould_dofs"]  = solver.n_dofs();
+      s["mould_cells"] = solver.n_cells();
+      s["mpi_ranks"]   = dealii::Utilities::MPI::n_mpi_processes(comm);
+      s["particle_steps_per_second"] = 0;
+      s["dof_steps_per_second"] =
+        wall > 0 ? double(solver.n_dofs()) * steps / wall : 0.;
+      s["peak_memory_bytes"] = peak_memory_bytes();
+      s["energy_balance_relative_error"] =
+        norm > 0 ? std::abs(de - q) / norm : 0.;
+      s["mass_balance_relative_error"] = 0;
+      s["energy_ledger_J"]             = {
+                    {"stored_energy_change", de},
+                    {"boundary_inflow", solver.boundary_heat_inflow()},
+                    {"source", solver.source_heat()},
+                    {"refinement", solver.refinement_energy_change()}};
+      s["physics"]              = physics_of(settings);
+      nlohmann::json probe_json = nlohmann::json::object();
       for (unsigned int i = 0; i < T.size(); ++i)
         probe_json[names[i]] = T[i] - 273.15;
       s["final_probe_temperatures_C"] = probe_json;
       if (cycling)
         {
-          s["cycles"]                            = cycle_results;
-          s["periodic_steady_state_change_K"]    = last_change >= 0 ? nlohmann::json(last_change) : nlohmann::json(nullptr);
+          s["cycles"]                         = cycle_results;
+          s["periodic_steady_state_change_K"] = last_change >= 0 ?
+                                                  nlohmann::json(last_change) :
+                                                  nlohmann::json(nullptr);
         }
       if (!s.contains("errors"))
         s["errors"] = nlohmann::json::object();
@@ -304,7 +356,9 @@ namespace sphcast
           return 1;
         }
       std::ostringstream msg;
-      msg << "done: " << steps << " steps in " << wall << " s; energy balance " << s["energy_balance_relative_error"].get<double>() << " (relative); results in " << directory;
+      msg << "done: " << steps << " steps in " << wall << " s; energy balance "
+          << s["energy_balance_relative_error"].get<double>()
+          << " (relative); results in " << directory;
       out->log(msg.str());
       return 0;
     }
@@ -316,12 +370,16 @@ namespace sphcast
   run_mould_command(const CommandLine &cl)
   {
     if (cl.arguments.size() != 1)
-      throw InputError("command line", "mould", "needs exactly one case file", "sphcast mould CASE.prm [options]");
+      throw InputError("command line",
+                       "mould",
+                       "needs exactly one case file",
+                       "sphcast mould CASE.prm [options]");
     const std::string        file = cl.arguments[0];
     dealii::ParameterHandler prm;
     declare_case_parameters(prm, CaseKind::mould);
     read_case_file(prm, file, cl);
-    const fem::MouldSettings settings = fem::parse_mould_parameters(prm, file, true);
+    const fem::MouldSettings settings =
+      fem::parse_mould_parameters(prm, file, true);
     if (settings.dim == 2)
       return run_mould<2>(prm, cl, file, settings);
     return run_mould<3>(prm, cl, file, settings);

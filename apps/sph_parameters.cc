@@ -1,10 +1,8 @@
 #include "sph_parameters.h"
 
-#include <sphcast/common/input_error.h>
-
-#include <deal.II/base/parameter_handler.h>
-
 #include <algorithm>
+#include <deal.II/base/parameter_handler.h>
+#include <sphcast/common/input_error.h>
 #include <sstream>
 #include <vector>
 
@@ -48,10 +46,12 @@ namespace sphcast
                 const std::string &parameter)
     {
       const auto  parts = split(text, ',');
-      sph::Point3 p{0., 0., 0.};
+      sph::Point3 p{{0., 0., 0.}};
       if (static_cast<int>(parts.size()) != dim)
-        throw InputError(file, parameter,
-                         "'" + text + "' is not a point of " + std::to_string(dim) + " coordinates",
+        throw InputError(file,
+                         parameter,
+                         "'" + text + "' is not a point of " +
+                           std::to_string(dim) + " coordinates",
                          dim == 2 ? "x,y" : "x,y,z");
       for (int d = 0; d < dim; ++d)
         {
@@ -65,14 +65,18 @@ namespace sphcast
               used = 0;
             }
           if (used != parts[d].size())
-            throw InputError(file, parameter, "'" + parts[d] + "' is not a number",
+            throw InputError(file,
+                             parameter,
+                             "'" + parts[d] + "' is not a number",
                              dim == 2 ? "x,y" : "x,y,z");
         }
       return p;
     }
 
     double
-    parse_number(const std::string &text, const std::string &file, const std::string &parameter)
+    parse_number(const std::string &text,
+                 const std::string &file,
+                 const std::string &parameter)
     {
       std::size_t used = 0;
       double      v    = 0.;
@@ -85,50 +89,78 @@ namespace sphcast
           used = 0;
         }
       if (used == 0 || used != trim(text).size())
-        throw InputError(file, parameter, "'" + text + "' is not a number", "a number");
+        throw InputError(file,
+                         parameter,
+                         "'" + text + "' is not a number",
+                         "a number");
       return v;
     }
 
     /// Fields of one `;` item separated by `:`.
     std::vector<std::string>
-    fields(const std::string &item, const std::size_t n, const std::string &file,
-           const std::string &parameter, const std::string &allowed)
+    fields(const std::string &item,
+           const std::size_t  n,
+           const std::string &file,
+           const std::string &parameter,
+           const std::string &allowed)
     {
       const auto f = split(item, ':');
       if (f.size() != n)
-        throw InputError(file, parameter, "malformed item '" + item + "'", allowed);
+        throw InputError(file,
+                         parameter,
+                         "malformed item '" + item + "'",
+                         allowed);
       return f;
     }
 
     std::vector<sph::Box>
-    parse_boxes(const std::string &text, const int dim, const std::string &file,
+    parse_boxes(const std::string &text,
+                const int          dim,
+                const std::string &file,
                 const std::string &parameter)
     {
       std::vector<sph::Box> boxes;
-      const std::string     allowed = dim == 2 ? "x0,y0 : x1,y1 [; ...]" : "x0,y0,z0 : x1,y1,z1 [; ...]";
+      const std::string     allowed =
+        dim == 2 ? "x0,y0 : x1,y1 [; ...]" : "x0,y0,z0 : x1,y1,z1 [; ...]";
       for (const auto &item : split(text, ';'))
         {
           const auto f = fields(item, 2, file, parameter, allowed);
-          sph::Box   b{parse_point(f[0], dim, file, parameter), parse_point(f[1], dim, file, parameter)};
+          sph::Box   b{parse_point(f[0], dim, file, parameter),
+                     parse_point(f[1], dim, file, parameter)};
           for (int d = 0; d < dim; ++d)
             if (!(b.upper[d] > b.lower[d]))
-              throw InputError(file, parameter, "box '" + item + "' is empty: upper corner must exceed the lower",
-                               allowed);
+              throw InputError(
+                file,
+                parameter,
+                "box '" + item +
+                  "' is empty: upper corner must exceed the lower",
+                allowed);
           boxes.push_back(b);
         }
       return boxes;
     }
 
     sph::TimeTable
-    parse_table(const std::string &text, const std::string &file, const std::string &parameter)
+    parse_table(const std::string &text,
+                const std::string &file,
+                const std::string &parameter)
     {
       sph::TimeTable table;
       for (const auto &item : split(text, ','))
         {
-          const auto f = fields(item, 2, file, parameter, "t0:v0, t1:v1, ... (s:m/s), times ascending");
-          table.emplace_back(parse_number(f[0], file, parameter), parse_number(f[1], file, parameter));
-          if (table.size() > 1 && !(table.back().first > table[table.size() - 2].first))
-            throw InputError(file, parameter, "times must ascend", "t0 < t1 < ...");
+          const auto f = fields(item,
+                                2,
+                                file,
+                                parameter,
+                                "t0:v0, t1:v1, ... (s:m/s), times ascending");
+          table.emplace_back(parse_number(f[0], file, parameter),
+                             parse_number(f[1], file, parameter));
+          if (table.size() > 1 &&
+              !(table.back().first > table[table.size() - 2].first))
+            throw InputError(file,
+                             parameter,
+                             "times must ascend",
+                             "t0 < t1 < ...");
         }
       return table;
     }
@@ -138,90 +170,221 @@ namespace sphcast
   declare_sph_parameters(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Geometry");
-    prm.declare_entry("Particle spacing", "0.001", Double(0.), "Lattice spacing dp of the particles [m]; > 0.");
-    prm.declare_entry("Fluid boxes", "", Anything(),
-                      "Boxes filled with melt at rest: 'x0,y0 : x1,y1; ...' (3D: x,y,z) [m].");
-    prm.declare_entry("Container boxes", "", Anything(),
-                      "Tanks: wall layers outside the box faces, fluid space inside [m].");
-    prm.declare_entry("Open top", "false", Bool(),
-                      "Containers have no top face (largest y in 2D, z in 3D).");
-    prm.declare_entry("Solid boxes", "", Anything(), "Solid obstacles, same syntax as Fluid boxes [m].");
-    prm.declare_entry("Planes", "", Anything(),
-                      "Half-space walls 'point : normal; ...', normal pointing into the fluid [m].");
-    prm.declare_entry("Cylinders", "", Anything(),
-                      "Solid cylinders 'a : b : radius; ...' (2D: discs, b ignored but given) [m].");
-    prm.declare_entry("Surface files", "", Anything(),
-                      "Closed surfaces, ';'-separated: STL (ASCII or binary) in 3D, closed polyline "
-                      "('x y' lines, last = first) in 2D. Relative to the input file's directory or absolute.");
-    prm.declare_entry("Surface scale", "1", Double(1e-9), "Factor from file units to metres [-].");
-    prm.declare_entry("Surface role", "Cavity", Selection("Cavity|Solid"),
-                      "Cavity: the inside is mould cavity (fluid space); Solid: an obstacle.");
-    prm.declare_entry("Fill surfaces", "false", Bool(), "Fill cavity surfaces with melt at the start.");
-    prm.declare_entry("Domain", "", Anything(),
-                      "Box for leak detection and periodic extents 'lower : upper' [m]; empty: the "
-                      "scene's bounding box grown by 10 %.");
-    prm.declare_entry("Periodic", "", Anything(),
-                      "Periodic directions among x, y, z, comma-separated (needs Domain).");
-    prm.declare_entry("Wall layers", "0", Integer(0, 10),
-                      "Wall particle layers; 0: enough for the kernel support.");
-    prm.declare_entry("Maximum particles", "5e7", Double(1.),
-                      "Refuse scenes with more particles (catches a mistyped scale) [-].");
+    prm.declare_entry("Particle spacing",
+                      "0.001",
+                      Double(0.),
+                      "Lattice spacing dp of the particles [m]; > 0.");
+    prm.declare_entry(
+      "Fluid boxes",
+      "",
+      Anything(),
+      "Boxes filled with melt at rest: 'x0,y0 : x1,y1; ...' (3D: x,y,z) [m].");
+    prm.declare_entry(
+      "Container boxes",
+      "",
+      Anything(),
+      "Tanks: wall layers outside the box faces, fluid space inside [m].");
+    prm.declare_entry(
+      "Open top",
+      "false",
+      Bool(),
+      "Containers have no top face (largest y in 2D, z in 3D).");
+    prm.declare_entry("Solid boxes",
+                      "",
+                      Anything(),
+                      "Solid obstacles, same syntax as Fluid boxes [m].");
+    prm.declare_entry(
+      "Planes",
+      "",
+      Anything(),
+      "Half-space walls 'point : normal; ...', normal pointing into the fluid [m].");
+    prm.declare_entry(
+      "Cylinders",
+      "",
+      Anything(),
+      "Solid cylinders 'a : b : radius; ...' (2D: discs, b ignored but given) [m].");
+    prm.declare_entry(
+      "Surface files",
+      "",
+      Anything(),
+      "Closed surfaces, ';'-separated: STL (ASCII or binary) in 3D, closed polyline "
+      "('x y' lines, last = first) in 2D. Relative to the input file's directory or absolute.");
+    prm.declare_entry("Surface scale",
+                      "1",
+                      Double(1e-9),
+                      "Factor from file units to metres [-].");
+    prm.declare_entry(
+      "Surface role",
+      "Cavity",
+      Selection("Cavity|Solid"),
+      "Cavity: the inside is mould cavity (fluid space); Solid: an obstacle.");
+    prm.declare_entry("Fill surfaces",
+                      "false",
+                      Bool(),
+                      "Fill cavity surfaces with melt at the start.");
+    prm.declare_entry(
+      "Domain",
+      "",
+      Anything(),
+      "Box for leak detection and periodic extents 'lower : upper' [m]; empty: the "
+      "scene's bounding box grown by 10 %.");
+    prm.declare_entry(
+      "Periodic",
+      "",
+      Anything(),
+      "Periodic directions among x, y, z, comma-separated (needs Domain).");
+    prm.declare_entry(
+      "Wall layers",
+      "0",
+      Integer(0, 10),
+      "Wall particle layers; 0: enough for the kernel support.");
+    prm.declare_entry(
+      "Maximum particles",
+      "5e7",
+      Double(1.),
+      "Refuse scenes with more particles (catches a mistyped scale) [-].");
     prm.leave_subsection();
 
     prm.enter_subsection("Flow");
-    prm.declare_entry("Enabled", "true", Bool(),
-                      "Solve continuity and momentum; false: the melt rests (thermal only).");
-    prm.declare_entry("Kernel", "CubicSpline", Selection("CubicSpline|WendlandC2"), "Smoothing kernel.");
-    prm.declare_entry("Smoothing length ratio", "1.3", Double(1., 2.5), "h/dp [-].");
-    prm.declare_entry("Viscosity", "Cleary1998", Selection("Cleary1998|Morris1997|None"),
+    prm.declare_entry(
+      "Enabled",
+      "true",
+      Bool(),
+      "Solve continuity and momentum; false: the melt rests (thermal only).");
+    prm.declare_entry("Kernel",
+                      "CubicSpline",
+                      Selection("CubicSpline|WendlandC2"),
+                      "Smoothing kernel.");
+    prm.declare_entry("Smoothing length ratio",
+                      "1.3",
+                      Double(1., 2.5),
+                      "h/dp [-].");
+    prm.declare_entry("Viscosity",
+                      "Cleary1998",
+                      Selection("Cleary1998|Morris1997|None"),
                       "Viscous term of the momentum equation.");
-    prm.declare_entry("Cleary xi", "0", Double(0., 20.),
-                      "Cleary's factor xi [-]; 0: the measured effective value (4.6 in 2D, 5.6 in 3D).");
-    prm.declare_entry("Boundary", "Adami2012", Selection("Adami2012|Monaghan1994"), "Wall model.");
-    prm.declare_entry("Slip", "NoSlip", Selection("NoSlip|FreeSlip"), "Tangential wall condition.");
-    prm.declare_entry("Density diffusion", "Fourtakas2019", Selection("None|Molteni2009|Fourtakas2019"),
+    prm.declare_entry(
+      "Cleary xi",
+      "0",
+      Double(0., 20.),
+      "Cleary's factor xi [-]; 0: the measured effective value (4.6 in 2D, 5.6 in 3D).");
+    prm.declare_entry("Boundary",
+                      "Adami2012",
+                      Selection("Adami2012|Monaghan1994"),
+                      "Wall model.");
+    prm.declare_entry("Slip",
+                      "NoSlip",
+                      Selection("NoSlip|FreeSlip"),
+                      "Tangential wall condition.");
+    prm.declare_entry("Density diffusion",
+                      "Fourtakas2019",
+                      Selection("None|Molteni2009|Fourtakas2019"),
                       "delta-SPH density diffusion.");
-    prm.declare_entry("Delta", "0.1", Double(0., 1.), "delta-SPH coefficient [-].");
-    prm.declare_entry("Gravity", "0,-9.81", Anything(), "Gravity vector [m/s^2] (2D: x,y; 3D: x,y,z).");
-    prm.declare_entry("Sound speed", "0", Double(0.),
-                      "Artificial sound speed c0 [m/s]; 0: 10 x the largest expected speed.");
+    prm.declare_entry("Delta",
+                      "0.1",
+                      Double(0., 1.),
+                      "delta-SPH coefficient [-].");
+    prm.declare_entry("Gravity",
+                      "0,-9.81",
+                      Anything(),
+                      "Gravity vector [m/s^2] (2D: x,y; 3D: x,y,z).");
+    prm.declare_entry(
+      "Sound speed",
+      "0",
+      Double(0.),
+      "Artificial sound speed c0 [m/s]; 0: 10 x the largest expected speed.");
     prm.declare_entry("Tait gamma", "7", Double(1., 10.), "Tait exponent [-].");
-    prm.declare_entry("CFL acoustic", "0.25", Double(0.01, 0.5), "Factor of h/(c0 + |v|max) [-].");
-    prm.declare_entry("CFL force", "0.25", Double(0.01, 0.5), "Factor of sqrt(h/|a|max) [-].");
-    prm.declare_entry("CFL viscous", "0.125", Double(0.01, 0.25), "Factor of h^2/nu [-].");
-    prm.declare_entry("Maximum time step", "0", Double(0.), "Upper bound on the step [s]; 0: none.");
-    prm.declare_entry("Shepard interval", "0", Integer(0),
-                      "Shepard density re-initialisation every this many steps; 0: never.");
-    prm.declare_entry("Reorder interval", "25", Integer(0), "Renumber particles by cell every N steps.");
-    prm.declare_entry("Threads", "0", Integer(0, 1024), "OpenMP threads; 0: OMP_NUM_THREADS.");
+    prm.declare_entry("CFL acoustic",
+                      "0.25",
+                      Double(0.01, 0.5),
+                      "Factor of h/(c0 + |v|max) [-].");
+    prm.declare_entry("CFL force",
+                      "0.25",
+                      Double(0.01, 0.5),
+                      "Factor of sqrt(h/|a|max) [-].");
+    prm.declare_entry("CFL viscous",
+                      "0.125",
+                      Double(0.01, 0.25),
+                      "Factor of h^2/nu [-].");
+    prm.declare_entry("Maximum time step",
+                      "0",
+                      Double(0.),
+                      "Upper bound on the step [s]; 0: none.");
+    prm.declare_entry(
+      "Shepard interval",
+      "0",
+      Integer(0),
+      "Shepard density re-initialisation every this many steps; 0: never.");
+    prm.declare_entry("Reorder interval",
+                      "25",
+                      Integer(0),
+                      "Renumber particles by cell every N steps.");
+    prm.declare_entry("Threads",
+                      "0",
+                      Integer(0, 1024),
+                      "OpenMP threads; 0: OMP_NUM_THREADS.");
     prm.leave_subsection();
 
     prm.enter_subsection("Melt");
-    prm.declare_entry("Density", "2400", Double(), "Reference density rho0 [kg/m^3]; > 0 (A356 liquid: 2400).");
-    prm.declare_entry("Viscosity", "1.3e-3", Double(), "Dynamic viscosity mu [Pa s]; >= 0 (A356: 1.3e-3).");
+    prm.declare_entry(
+      "Density",
+      "2400",
+      Double(),
+      "Reference density rho0 [kg/m^3]; > 0 (A356 liquid: 2400).");
+    prm.declare_entry("Viscosity",
+                      "1.3e-3",
+                      Double(),
+                      "Dynamic viscosity mu [Pa s]; >= 0 (A356: 1.3e-3).");
     prm.leave_subsection();
 
     prm.enter_subsection("Inflow");
-    prm.declare_entry("Inlets", "", Anything(),
-                      "Inlets 'centre : direction : radius; ...' (2D radius = half width) [m].");
-    prm.declare_entry("Speed table", "0:1", Anything(),
-                      "Inlet speed over time 't:v, t:v, ...' [s:m/s] (HPDC shot profile), all inlets.");
-    prm.declare_entry("Flow rate", "0", Double(0.),
-                      "Volumetric flow rate per inlet [m^3/s; 2D m^2/s]; > 0 overrides Speed table.");
-    prm.declare_entry("Piston boxes", "", Anything(), "Boxes of wall particles that move [m].");
-    prm.declare_entry("Piston direction", "1,0", Anything(), "Direction of piston motion [-].");
-    prm.declare_entry("Piston speed table", "0:0", Anything(), "Piston speed 't:v, ...' [s:m/s].");
+    prm.declare_entry(
+      "Inlets",
+      "",
+      Anything(),
+      "Inlets 'centre : direction : radius; ...' (2D radius = half width) [m].");
+    prm.declare_entry(
+      "Speed table",
+      "0:1",
+      Anything(),
+      "Inlet speed over time 't:v, t:v, ...' [s:m/s] (HPDC shot profile), all inlets.");
+    prm.declare_entry(
+      "Flow rate",
+      "0",
+      Double(0.),
+      "Volumetric flow rate per inlet [m^3/s; 2D m^2/s]; > 0 overrides Speed table.");
+    prm.declare_entry("Piston boxes",
+                      "",
+                      Anything(),
+                      "Boxes of wall particles that move [m].");
+    prm.declare_entry("Piston direction",
+                      "1,0",
+                      Anything(),
+                      "Direction of piston motion [-].");
+    prm.declare_entry("Piston speed table",
+                      "0:0",
+                      Anything(),
+                      "Piston speed 't:v, ...' [s:m/s].");
     prm.leave_subsection();
 
     prm.enter_subsection("Outflow");
-    prm.declare_entry("Outlet boxes", "", Anything(),
-                      "Overflows/outlets: fluid entering these boxes is removed and counted [m].");
+    prm.declare_entry(
+      "Outlet boxes",
+      "",
+      Anything(),
+      "Overflows/outlets: fluid entering these boxes is removed and counted [m].");
     prm.leave_subsection();
 
     prm.enter_subsection("Probes");
-    prm.declare_entry("Points", "", Anything(),
-                      "Arrival-time probes 'name = x,y; ...' [m]; NaN until the melt arrives.");
-    prm.declare_entry("Fill region", "", Anything(), "Cavity box whose fill fraction is tracked [m].");
+    prm.declare_entry(
+      "Points",
+      "",
+      Anything(),
+      "Arrival-time probes 'name = x,y; ...' [m]; NaN until the melt arrives.");
+    prm.declare_entry("Fill region",
+                      "",
+                      Anything(),
+                      "Cavity box whose fill fraction is tracked [m].");
     prm.leave_subsection();
   }
 
@@ -231,7 +394,9 @@ namespace sphcast
     sph::SceneSettings s;
     const int          dim = static_cast<int>(prm.get_integer("Dimension"));
     s.dimension            = dim;
-    const std::string dir  = file.find('/') == std::string::npos ? "" : file.substr(0, file.rfind('/') + 1);
+    const std::string dir  = file.find('/') == std::string::npos ?
+                               "" :
+                               file.substr(0, file.rfind('/') + 1);
 
     prm.enter_subsection("Melt");
     s.materials[0].density   = prm.get_double("Density");
@@ -245,52 +410,82 @@ namespace sphcast
     prm.enter_subsection("Geometry");
     s.particle_spacing = prm.get_double("Particle spacing");
     if (!(s.particle_spacing > 0.))
-      throw InputError(file, "Geometry/Particle spacing", "must be > 0", "(0, inf) m");
-    for (const auto &b : parse_boxes(prm.get("Fluid boxes"), dim, file, "Geometry/Fluid boxes"))
+      throw InputError(file,
+                       "Geometry/Particle spacing",
+                       "must be > 0",
+                       "(0, inf) m");
+    for (const auto &b :
+         parse_boxes(prm.get("Fluid boxes"), dim, file, "Geometry/Fluid boxes"))
       s.fluid_blocks.push_back({b, 0, {}});
     const bool open_top = prm.get_bool("Open top");
-    for (const auto &b : parse_boxes(prm.get("Container boxes"), dim, file, "Geometry/Container boxes"))
+    for (const auto &b : parse_boxes(
+           prm.get("Container boxes"), dim, file, "Geometry/Container boxes"))
       s.containers.push_back({b, open_top});
-    s.solid_boxes = parse_boxes(prm.get("Solid boxes"), dim, file, "Geometry/Solid boxes");
+    s.solid_boxes =
+      parse_boxes(prm.get("Solid boxes"), dim, file, "Geometry/Solid boxes");
     for (const auto &item : split(prm.get("Planes"), ';'))
       {
-        const auto f = fields(item, 2, file, "Geometry/Planes", "point : normal [; ...]");
+        const auto f =
+          fields(item, 2, file, "Geometry/Planes", "point : normal [; ...]");
         s.planes.push_back({parse_point(f[0], dim, file, "Geometry/Planes"),
                             parse_point(f[1], dim, file, "Geometry/Planes")});
       }
     for (const auto &item : split(prm.get("Cylinders"), ';'))
       {
-        const auto    f = fields(item, 3, file, "Geometry/Cylinders", "a : b : radius [; ...]");
+        const auto f =
+          fields(item, 3, file, "Geometry/Cylinders", "a : b : radius [; ...]");
         sph::Cylinder c;
         c.a      = parse_point(f[0], dim, file, "Geometry/Cylinders");
         c.b      = parse_point(f[1], dim, file, "Geometry/Cylinders");
         c.radius = parse_number(f[2], file, "Geometry/Cylinders");
         if (!(c.radius > 0.))
-          throw InputError(file, "Geometry/Cylinders", "radius must be > 0", "(0, inf) m");
+          throw InputError(file,
+                           "Geometry/Cylinders",
+                           "radius must be > 0",
+                           "(0, inf) m");
         s.cylinders.push_back(c);
       }
-    const double scale = prm.get_double("Surface scale");
+    const double scale  = prm.get_double("Surface scale");
     const bool   cavity = prm.get("Surface role") == "Cavity";
     const bool   fill   = prm.get_bool("Fill surfaces");
     for (const auto &name : split(prm.get("Surface files"), ';'))
-      s.surfaces.push_back({name.front() == '/' ? name : dir + name, scale, {}, cavity, fill && cavity});
+      s.surfaces.push_back({name.front() == '/' ? name : dir + name,
+                            scale,
+                            {},
+                            cavity,
+                            fill && cavity});
     if (fill && !cavity)
-      throw InputError(file, "Geometry/Fill surfaces", "only cavities can be filled", "Surface role = Cavity");
-    const auto domain = parse_boxes(prm.get("Domain"), dim, file, "Geometry/Domain");
+      throw InputError(file,
+                       "Geometry/Fill surfaces",
+                       "only cavities can be filled",
+                       "Surface role = Cavity");
+    const auto domain =
+      parse_boxes(prm.get("Domain"), dim, file, "Geometry/Domain");
     if (domain.size() > 1)
-      throw InputError(file, "Geometry/Domain", "one box only", "lower : upper");
+      throw InputError(file,
+                       "Geometry/Domain",
+                       "one box only",
+                       "lower : upper");
     if (!domain.empty())
       s.domain = domain[0];
     for (const auto &axis : split(prm.get("Periodic"), ','))
       {
         const int d = axis == "x" ? 0 : axis == "y" ? 1 : axis == "z" ? 2 : -1;
         if (d < 0 || d >= dim)
-          throw InputError(file, "Geometry/Periodic", "unknown direction '" + axis + "'",
+          throw InputError(file,
+                           "Geometry/Periodic",
+                           "unknown direction '" + axis + "'",
                            dim == 2 ? "x, y" : "x, y, z");
         s.periodic[d] = true;
       }
-    if (std::any_of(s.periodic.begin(), s.periodic.end(), [](bool b) { return b; }) && domain.empty())
-      throw InputError(file, "Geometry/Periodic", "periodic directions need a Domain box", "set Geometry/Domain");
+    if (std::any_of(s.periodic.begin(),
+                    s.periodic.end(),
+                    [](bool b) { return b; }) &&
+        domain.empty())
+      throw InputError(file,
+                       "Geometry/Periodic",
+                       "periodic directions need a Domain box",
+                       "set Geometry/Domain");
     s.n_wall_layers = prm.get_integer("Wall layers");
     s.max_particles = prm.get_double("Maximum particles");
     if (s.fluid_blocks.empty() && !fill)
@@ -301,47 +496,64 @@ namespace sphcast
         prm.leave_subsection();
         prm.enter_subsection("Geometry");
         if (no_inlet)
-          throw InputError(file, "Geometry/Fluid boxes", "the scene has no melt: no fluid box, filled surface or inlet",
-                           "at least one of them");
+          throw InputError(
+            file,
+            "Geometry/Fluid boxes",
+            "the scene has no melt: no fluid box, filled surface or inlet",
+            "at least one of them");
       }
     prm.leave_subsection();
 
     prm.enter_subsection("Flow");
-    s.flow_enabled = prm.get_bool("Enabled");
-    s.kernel       = prm.get("Kernel") == "CubicSpline" ? sph::KernelType::cubic_spline : sph::KernelType::wendland_c2;
-    s.h_over_dp    = prm.get_double("Smoothing length ratio");
+    s.flow_enabled      = prm.get_bool("Enabled");
+    s.kernel            = prm.get("Kernel") == "CubicSpline" ?
+                            sph::KernelType::cubic_spline :
+                            sph::KernelType::wendland_c2;
+    s.h_over_dp         = prm.get_double("Smoothing length ratio");
     const std::string v = prm.get("Viscosity");
-    s.viscosity = v == "Cleary1998" ? sph::ViscosityModel::cleary1998 :
-                  v == "Morris1997" ? sph::ViscosityModel::morris1997 :
-                                      sph::ViscosityModel::none;
-    s.cleary_xi = prm.get_double("Cleary xi");
-    s.boundary  = prm.get("Boundary") == "Adami2012" ? sph::BoundaryModel::adami2012 : sph::BoundaryModel::monaghan1994;
-    s.slip      = prm.get("Slip") == "NoSlip" ? sph::SlipCondition::no_slip : sph::SlipCondition::free_slip;
+    s.viscosity         = v == "Cleary1998" ? sph::ViscosityModel::cleary1998 :
+                          v == "Morris1997" ? sph::ViscosityModel::morris1997 :
+                                              sph::ViscosityModel::none;
+    s.cleary_xi         = prm.get_double("Cleary xi");
+    s.boundary          = prm.get("Boundary") == "Adami2012" ?
+                            sph::BoundaryModel::adami2012 :
+                            sph::BoundaryModel::monaghan1994;
+    s.slip = prm.get("Slip") == "NoSlip" ? sph::SlipCondition::no_slip :
+                                           sph::SlipCondition::free_slip;
     const std::string dd = prm.get("Density diffusion");
-    s.density_diffusion = dd == "None" ? sph::DensityDiffusion::none :
-                          dd == "Molteni2009" ? sph::DensityDiffusion::molteni2009 :
-                                                sph::DensityDiffusion::fourtakas2019;
-    s.delta          = prm.get_double("Delta");
-    s.gravity        = parse_point(prm.get("Gravity"), dim, file, "Flow/Gravity");
-    s.sound_speed    = prm.get_double("Sound speed");
-    s.tait_gamma     = prm.get_double("Tait gamma");
-    s.cfl_acoustic   = prm.get_double("CFL acoustic");
-    s.cfl_force      = prm.get_double("CFL force");
-    s.cfl_viscous    = prm.get_double("CFL viscous");
-    s.max_time_step  = prm.get_double("Maximum time step");
+    s.density_diffusion  = dd == "None" ? sph::DensityDiffusion::none :
+                           dd == "Molteni2009" ?
+                                          sph::DensityDiffusion::molteni2009 :
+                                          sph::DensityDiffusion::fourtakas2019;
+    s.delta              = prm.get_double("Delta");
+    s.gravity      = parse_point(prm.get("Gravity"), dim, file, "Flow/Gravity");
+    s.sound_speed  = prm.get_double("Sound speed");
+    s.tait_gamma   = prm.get_double("Tait gamma");
+    s.cfl_acoustic = prm.get_double("CFL acoustic");
+    s.cfl_force    = prm.get_double("CFL force");
+    s.cfl_viscous  = prm.get_double("CFL viscous");
+    s.max_time_step    = prm.get_double("Maximum time step");
     s.shepard_interval = prm.get_integer("Shepard interval");
     s.reorder_interval = prm.get_integer("Reorder interval");
     s.n_threads        = prm.get_integer("Threads");
     prm.leave_subsection();
     if (!s.flow_enabled && s.sound_speed > 0.)
-      throw InputError(file, "Flow/Sound speed", "set while Flow/Enabled = false", "0 when the flow is off");
+      throw InputError(file,
+                       "Flow/Sound speed",
+                       "set while Flow/Enabled = false",
+                       "0 when the flow is off");
 
     prm.enter_subsection("Inflow");
-    const sph::TimeTable speed = parse_table(prm.get("Speed table"), file, "Inflow/Speed table");
-    const double         rate  = prm.get_double("Flow rate");
+    const sph::TimeTable speed =
+      parse_table(prm.get("Speed table"), file, "Inflow/Speed table");
+    const double rate = prm.get_double("Flow rate");
     for (const auto &item : split(prm.get("Inlets"), ';'))
       {
-        const auto f = fields(item, 3, file, "Inflow/Inlets", "centre : direction : radius [; ...]");
+        const auto f = fields(item,
+                              3,
+                              file,
+                              "Inflow/Inlets",
+                              "centre : direction : radius [; ...]");
         sph::Inlet in;
         in.centre      = parse_point(f[0], dim, file, "Inflow/Inlets");
         in.direction   = parse_point(f[1], dim, file, "Inflow/Inlets");
@@ -349,18 +561,28 @@ namespace sphcast
         in.speed_table = speed;
         in.flow_rate   = rate;
         if (!(in.radius >= 0.5 * s.particle_spacing))
-          throw InputError(file, "Inflow/Inlets", "radius below half a particle spacing", "[dp/2, inf) m");
+          throw InputError(file,
+                           "Inflow/Inlets",
+                           "radius below half a particle spacing",
+                           "[dp/2, inf) m");
         s.inlets.push_back(in);
       }
-    const auto pistons = parse_boxes(prm.get("Piston boxes"), dim, file, "Inflow/Piston boxes");
+    const auto pistons =
+      parse_boxes(prm.get("Piston boxes"), dim, file, "Inflow/Piston boxes");
     for (const auto &b : pistons)
       s.pistons.push_back({b,
-                           parse_point(prm.get("Piston direction"), dim, file, "Inflow/Piston direction"),
-                           parse_table(prm.get("Piston speed table"), file, "Inflow/Piston speed table")});
+                           parse_point(prm.get("Piston direction"),
+                                       dim,
+                                       file,
+                                       "Inflow/Piston direction"),
+                           parse_table(prm.get("Piston speed table"),
+                                       file,
+                                       "Inflow/Piston speed table")});
     prm.leave_subsection();
 
     prm.enter_subsection("Outflow");
-    s.outlets = parse_boxes(prm.get("Outlet boxes"), dim, file, "Outflow/Outlet boxes");
+    s.outlets =
+      parse_boxes(prm.get("Outlet boxes"), dim, file, "Outflow/Outlet boxes");
     prm.leave_subsection();
 
     prm.enter_subsection("Probes");
@@ -368,12 +590,20 @@ namespace sphcast
       {
         const auto f = split(item, '=');
         if (f.size() != 2)
-          throw InputError(file, "Probes/Points", "malformed probe '" + item + "'", "name = x,y [; ...]");
-        s.probes.push_back({f[0], parse_point(f[1], dim, file, "Probes/Points")});
+          throw InputError(file,
+                           "Probes/Points",
+                           "malformed probe '" + item + "'",
+                           "name = x,y [; ...]");
+        s.probes.push_back(
+          {f[0], parse_point(f[1], dim, file, "Probes/Points")});
       }
-    const auto fill_region = parse_boxes(prm.get("Fill region"), dim, file, "Probes/Fill region");
+    const auto fill_region =
+      parse_boxes(prm.get("Fill region"), dim, file, "Probes/Fill region");
     if (fill_region.size() > 1)
-      throw InputError(file, "Probes/Fill region", "one box only", "lower : upper");
+      throw InputError(file,
+                       "Probes/Fill region",
+                       "one box only",
+                       "lower : upper");
     if (!fill_region.empty())
       s.fill_region = fill_region[0];
     prm.leave_subsection();

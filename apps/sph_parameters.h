@@ -2,7 +2,6 @@
 #define sphcast_apps_sph_parameters_h
 
 #include <sphcast/sph/scene_settings.h>
-
 #include <string>
 
 namespace dealii

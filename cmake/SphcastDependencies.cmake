@@ -39,6 +39,13 @@ endfunction()
 # does the same set-up with keywords. Flags stay PRIVATE, so the deal.II-free
 # targets that link a deal.II library do not inherit them; only the link
 # interface is PUBLIC.
+# The imported deal.II targets carry the whole link interface (Trilinos,
+# PETSc, SUNDIALS, ...); DEAL_II_SETUP_TARGET would include them on first use.
+if(NOT DEAL_II_TARGET_CONFIG_INCLUDED)
+  include(${DEAL_II_TARGET_CONFIG})
+  set(DEAL_II_TARGET_CONFIG_INCLUDED TRUE)
+endif()
+
 function(sphcast_dealii_target target)
   if(CMAKE_BUILD_TYPE MATCHES "Debug")
     set(_build DEBUG)

@@ -1,8 +1,7 @@
-#include <sphcast/sph/benchmark.h>
-#include <sphcast/sph/simulation.h>
-
 #include <chrono>
 #include <cmath>
+#include <sphcast/sph/benchmark.h>
+#include <sphcast/sph/simulation.h>
 #include <stdexcept>
 
 namespace sphcast
@@ -13,14 +12,16 @@ namespace sphcast
     {
       template <int dim>
       SphBenchRow
-      run(const std::size_t target, const unsigned n_steps, const unsigned threads)
+      run(const std::size_t target,
+          const unsigned    n_steps,
+          const unsigned    threads)
       {
         // Column a x 2a (x a in 3D) in a tank 4a x 2.5a (x a): fluid plus
         // three wall layers; solve for dp from the target count.
-        const double a = 0.1;
+        const double  a = 0.1;
         SceneSettings s;
-        s.dimension = dim;
-        s.n_threads = threads;
+        s.dimension               = dim;
+        s.n_threads               = threads;
         const double fluid_volume = dim == 2 ? 2 * a * a : 2 * a * a * a;
         s.particle_spacing = std::pow(fluid_volume / (0.8 * target), 1. / dim);
         Point3 tank_hi{4 * a, 2.5 * a, a}, col_hi{a, 2 * a, a};
@@ -41,14 +42,16 @@ namespace sphcast
             pairs += sim.n_interactions();
           }
         const double wall =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+            .count();
         SphBenchRow r;
-        r.dim                       = dim;
-        r.n_particles               = sim.particles().n_particles();
-        r.threads                   = threads;
-        r.particle_steps_per_second = static_cast<double>(r.n_particles) * n_steps / wall;
-        r.interactions_per_second   = pairs / wall;
-        r.bytes_per_particle        = sim.bytes_per_particle();
+        r.dim         = dim;
+        r.n_particles = sim.particles().n_particles();
+        r.threads     = threads;
+        r.particle_steps_per_second =
+          static_cast<double>(r.n_particles) * n_steps / wall;
+        r.interactions_per_second = pairs / wall;
+        r.bytes_per_particle      = sim.bytes_per_particle();
         return r;
       }
     } // namespace

@@ -34,6 +34,7 @@ namespace sphcast
         std::make_unique<ThermalSolver<dim>>(heat_settings, ctx.h, kernel);
       thermal->initialise(ctx.particles);
       cache_energy(ctx.particles);
+      update_viscosity(ctx.particles);
     }
 
 
@@ -62,6 +63,24 @@ namespace sphcast
     {
       thermal->integrate(ctx.particles, ctx.time_step);
       cache_energy(ctx.particles);
+      update_viscosity(ctx.particles);
+    }
+
+
+
+    template <int dim>
+    void
+    HeatPhysicsModule<dim>::update_viscosity(Particles<dim> &particles) const
+    {
+      // The flow's viscous term reads Particles::viscosity (present with
+      // solidification): mu(T) raised by the mushy model, so that a
+      // particle in the mushy zone resists shear before it freezes.
+      if (particles.viscosity.empty())
+        return;
+      for (std::size_t i = 0; i < particles.n_particles(); ++i)
+        if (particles.kind[i] == ParticleKind::fluid ||
+            particles.kind[i] == ParticleKind::inlet)
+          particles.viscosity[i] = thermal->viscosity(particles, i);
     }
 
 
@@ -99,6 +118,7 @@ namespace sphcast
                                           end,
                                           heat_settings.initial_temperature);
       cache_energy(ctx.particles);
+      update_viscosity(ctx.particles);
     }
 
 

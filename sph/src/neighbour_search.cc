@@ -1,7 +1,6 @@
-#include <sphcast/sph/neighbour_search.h>
-
 #include <algorithm>
 #include <limits>
+#include <sphcast/sph/neighbour_search.h>
 #include <stdexcept>
 #include <string>
 
@@ -32,7 +31,7 @@ namespace sphcast
         throw std::invalid_argument("CellList::build: cell size must be > 0");
       if (x.size() >= std::numeric_limits<std::uint32_t>::max())
         throw std::length_error("CellList::build: more than 2^32 points");
-      max_radius        = cell_size;
+      max_radius                 = cell_size;
       const std::size_t n_points = x.size();
 
       // Grid: the bounding box in open directions, the period in periodic
@@ -68,7 +67,7 @@ namespace sphcast
               if (n_points == 0)
                 lower[d] = upper[d] = 0.;
               edge[d] = cell_size;
-              n[d] = static_cast<int>((upper[d] - lower[d]) / cell_size) + 1;
+              n[d]    = static_cast<int>((upper[d] - lower[d]) / cell_size) + 1;
             }
           inv_edge[d] = 1. / edge[d];
           total *= static_cast<std::size_t>(n[d]);

@@ -1,10 +1,9 @@
-#include <sphcast/common/input_error.h>
-#include <sphcast/sph/scene_geometry.h>
-#include <sphcast/sph/surface_mesh.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sphcast/common/input_error.h>
+#include <sphcast/sph/scene_geometry.h>
+#include <sphcast/sph/surface_mesh.h>
 
 namespace sphcast
 {
@@ -51,8 +50,8 @@ namespace sphcast
       : settings_(settings)
     {
       const double dp = settings.particle_spacing;
-      accuracy_       = (settings.n_wall_layers + 4) * dp +
-                  2. * settings.h_over_dp * dp;
+      accuracy_ =
+        (settings.n_wall_layers + 4) * dp + 2. * settings.h_over_dp * dp;
       for (unsigned int s = 0; s < settings.surfaces.size(); ++s)
         surfaces_.emplace_back(std::make_unique<SurfaceMesh<dim>>(
           settings.surfaces[s].file,
@@ -75,12 +74,18 @@ namespace sphcast
       };
       for (const auto &c : settings.containers)
         {
-          grow(lower_, upper_, to_vec<dim>(c.box.lower), to_vec<dim>(c.box.upper));
+          grow(lower_,
+               upper_,
+               to_vec<dim>(c.box.lower),
+               to_vec<dim>(c.box.upper));
           set_origin(to_vec<dim>(c.box.lower));
         }
       for (const auto &b : settings.fluid_blocks)
         {
-          grow(lower_, upper_, to_vec<dim>(b.box.lower), to_vec<dim>(b.box.upper));
+          grow(lower_,
+               upper_,
+               to_vec<dim>(b.box.lower),
+               to_vec<dim>(b.box.upper));
           set_origin(to_vec<dim>(b.box.lower));
         }
       for (const auto &s : surfaces_)
@@ -91,7 +96,10 @@ namespace sphcast
       for (const auto &b : settings.solid_boxes)
         grow(lower_, upper_, to_vec<dim>(b.lower), to_vec<dim>(b.upper));
       for (const auto &b : settings.pistons)
-        grow(lower_, upper_, to_vec<dim>(b.box.lower), to_vec<dim>(b.box.upper));
+        grow(lower_,
+             upper_,
+             to_vec<dim>(b.box.lower),
+             to_vec<dim>(b.box.upper));
       for (const auto &c : settings.cylinders)
         {
           Vec<dim> r;
@@ -134,16 +142,17 @@ namespace sphcast
           d = std::min(d, -box_distance<dim>(x, to_vec<dim>(c.box.lower), hi));
         }
       for (const auto &b : settings_.solid_boxes)
-        d = std::min(d,
-                     box_distance<dim>(x, to_vec<dim>(b.lower), to_vec<dim>(b.upper)));
+        d = std::min(
+          d, box_distance<dim>(x, to_vec<dim>(b.lower), to_vec<dim>(b.upper)));
       for (const auto &p : settings_.planes)
         {
           const Vec<dim> n = to_vec<dim>(p.normal);
           d = std::min(d, dot(x - to_vec<dim>(p.point), (1. / norm(n)) * n));
         }
       for (const auto &c : settings_.cylinders)
-        d = std::min(d, c.solid ? cylinder_distance<dim>(x, c) :
-                                  -cylinder_distance<dim>(x, c));
+        d = std::min(d,
+                     c.solid ? cylinder_distance<dim>(x, c) :
+                               -cylinder_distance<dim>(x, c));
       for (unsigned int s = 0; s < surfaces_.size(); ++s)
         {
           const double sd = surfaces_[s]->signed_distance(x);

@@ -1,3 +1,8 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <omp.h>
 #include <sphcast/common/input_error.h>
 #include <sphcast/sph/density_diffusion_fourtakas2019.h>
 #include <sphcast/sph/density_diffusion_molteni2009.h>
@@ -9,13 +14,6 @@
 #include <sphcast/sph/time_table.h>
 #include <sphcast/sph/viscosity_cleary1998.h>
 #include <sphcast/sph/viscosity_morris1997.h>
-
-#include <omp.h>
-
-#include <algorithm>
-#include <cmath>
-#include <limits>
-#include <numeric>
 #include <stdexcept>
 
 namespace sphcast
@@ -60,7 +58,7 @@ namespace sphcast
           t[0] = Vec<2>{{-n[1], n[0]}};
         else
           {
-            Vec<3> a = std::abs(n[0]) < 0.9 ? Vec<3>{{1., 0., 0.}} :
+            Vec<3> a  = std::abs(n[0]) < 0.9 ? Vec<3>{{1., 0., 0.}} :
                                                Vec<3>{{0., 1., 0.}};
             Vec<3> t0 = unit<3>(a - dot(a, n) * n);
             t[0]      = t0;
@@ -114,12 +112,12 @@ namespace sphcast
 
       std::vector<std::shared_ptr<PhysicsModule<dim>>> modules;
 
-      double        time  = 0.;
-      unsigned long steps = 0;
-      double        last_dt = 0.;
-      double        mass_injected = 0., mass_removed = 0.;
-      std::size_t   n_leaked       = 0;
-      std::size_t   interactions   = 0;
+      double              time          = 0.;
+      unsigned long       steps         = 0;
+      double              last_dt       = 0.;
+      double              mass_injected = 0., mass_removed = 0.;
+      std::size_t         n_leaked     = 0;
+      std::size_t         interactions = 0;
       std::vector<double> arrival;
       std::size_t         fill_capacity = 0;
 
@@ -171,15 +169,20 @@ namespace sphcast
     };
 
     template <int dim>
-    Simulation<dim>::Implementation::Implementation(const SceneSettings &settings)
+    Simulation<dim>::Implementation::Implementation(
+      const SceneSettings &settings)
       : s(settings)
     {
       const std::string file = "scene";
       if (s.dimension != dim)
-        throw std::invalid_argument("Simulation<dim>: settings.dimension differs");
+        throw std::invalid_argument(
+          "Simulation<dim>: settings.dimension differs");
       dp = s.particle_spacing;
       if (!(dp > 0.))
-        throw InputError(file, "Geometry/Particle spacing", "must be > 0", "(0, inf) m");
+        throw InputError(file,
+                         "Geometry/Particle spacing",
+                         "must be > 0",
+                         "(0, inf) m");
       h       = s.h_over_dp * dp;
       support = 2. * h;
       eta2    = 0.01 * h * h;
@@ -188,8 +191,9 @@ namespace sphcast
       // Cleary's xi: the Taylor expansion's d + 2 under-predicts the
       // viscosity on a particle lattice. Measured with Poiseuille start-up
       // (cubic spline, h = 1.3 dp, docs/verification.md): 4.6 in 2D
-      // (L2 error 0.66 % vs 15.7 % with 4), 5.6 in 3D (0.63 % vs 12.5 % with 5).
-      xi = s.cleary_xi > 0. ? s.cleary_xi : (dim == 2 ? 4.6 : 5.6);
+      // (L2 error 0.66 % vs 15.7 % with 4), 5.6 in 3D (0.63 % vs 12.5 % with
+      // 5).
+      xi        = s.cleary_xi > 0. ? s.cleary_xi : (dim == 2 ? 4.6 : 5.6);
       n_threads = s.n_threads > 0 ? s.n_threads : omp_get_max_threads();
       n_layers  = s.n_wall_layers > 0 ?
                     s.n_wall_layers :
@@ -197,13 +201,22 @@ namespace sphcast
                        1u :
                        static_cast<unsigned>(std::ceil(support / dp - 1e-9)));
       if (s.materials.empty())
-        throw InputError(file, "Melt/Density", "no fluid material", "one material");
+        throw InputError(file,
+                         "Melt/Density",
+                         "no fluid material",
+                         "one material");
       for (const auto &m : s.materials)
         {
           if (!(m.density > 0.))
-            throw InputError(file, "Melt/Density", "must be > 0", "(0, inf) kg/m^3");
+            throw InputError(file,
+                             "Melt/Density",
+                             "must be > 0",
+                             "(0, inf) kg/m^3");
           if (!(m.viscosity >= 0.))
-            throw InputError(file, "Melt/Viscosity", "must be >= 0", "[0, inf) Pa s");
+            throw InputError(file,
+                             "Melt/Viscosity",
+                             "must be >= 0",
+                             "[0, inf) Pa s");
         }
 
       geometry = std::make_unique<SceneGeometry<dim>>(s, file);
@@ -213,7 +226,7 @@ namespace sphcast
       c0 = s.sound_speed;
       if (!(c0 > 0.))
         {
-          double v_max = 0.;
+          double       v_max = 0.;
           const double height =
             dot(geometry->upper() - geometry->lower(), unit<dim>(-1. * g));
           v_max = std::max(v_max, std::sqrt(2. * norm(g) * std::abs(height)));
@@ -223,11 +236,14 @@ namespace sphcast
             v_max = std::max(v_max, table_max_abs(pi.speed_table));
           for (const auto &b : s.fluid_blocks)
             v_max = std::max(v_max, norm(to_vec<dim>(b.velocity)));
-          if (!(v_max > 0.))
-            throw InputError(file, "Flow/Sound speed",
+          if (!(v_max > 0.) && s.flow_enabled)
+            throw InputError(file,
+                             "Flow/Sound speed",
                              "cannot be derived: no gravity, inflow or motion",
                              "(0, inf) m/s");
-          c0 = 10. * v_max;
+          // A resting scene never evaluates the equation of state; any
+          // positive c0 keeps it well defined.
+          c0 = v_max > 0. ? 10. * v_max : 1.;
         }
       for (const auto &m : s.materials)
         {
@@ -235,9 +251,14 @@ namespace sphcast
           mu.push_back(m.viscosity);
         }
 
-      p.heat_enabled           = s.heat_enabled;
-      p.solidification_enabled = s.solidification_enabled;
+      p.heat_enabled               = s.heat_enabled;
+      p.solidification_enabled     = s.solidification_enabled;
+      p.viscosity_of_new_particles = mu[0];
       build_particles(file);
+      // Per-particle viscosity (solidification): the liquid value of each
+      // particle's material until the heat module raises it.
+      for (std::size_t i = 0; i < p.viscosity.size(); ++i)
+        p.viscosity[i] = mu[p.material[i]];
 
       arrival.assign(s.probes.size(), nan);
       build_cells();
@@ -249,7 +270,7 @@ namespace sphcast
     void
     Simulation<dim>::Implementation::build_particles(const std::string &file)
     {
-      const SceneGeometry<dim> &G   = *geometry;
+      const SceneGeometry<dim> &G    = *geometry;
       const double              wall = n_layers * dp;
       Vec<dim>                  lo = G.lower(), hi = G.upper();
       // Periodic directions hold no wall layers beyond the period.
@@ -264,29 +285,37 @@ namespace sphcast
       double                     n_points = 1.;
       for (int d = 0; d < dim; ++d)
         {
-          i0[d] = static_cast<long long>(std::floor((lo[d] - G.lattice_origin()[d]) / dp - 0.5));
-          i1[d] = static_cast<long long>(std::ceil((hi[d] - G.lattice_origin()[d]) / dp - 0.5));
+          i0[d] = static_cast<long long>(
+            std::floor((lo[d] - G.lattice_origin()[d]) / dp - 0.5));
+          i1[d] = static_cast<long long>(
+            std::ceil((hi[d] - G.lattice_origin()[d]) / dp - 0.5));
           n_points *= static_cast<double>(i1[d] - i0[d] + 1);
         }
       if (n_points > 4. * s.max_particles)
-        throw InputError(file, "Geometry/Particle spacing",
+        throw InputError(file,
+                         "Geometry/Particle spacing",
                          "the scene spans " + std::to_string(n_points) +
                            " lattice points at this spacing (limit " +
-                           std::to_string(s.max_particles) + " particles); check the spacing and surface scale",
+                           std::to_string(s.max_particles) +
+                           " particles); check the spacing and surface scale",
                          "a spacing giving at most 'Maximum particles'");
       for (int d = 0; d < dim; ++d)
         if (s.periodic[d])
           {
             if (is_empty(s.domain, dim))
-              throw InputError(file, "Geometry/Periodic", "periodic directions need a domain box",
+              throw InputError(file,
+                               "Geometry/Periodic",
+                               "periodic directions need a domain box",
                                "set Domain");
             const double L = s.domain.upper[d] - s.domain.lower[d];
             const double k = L / dp;
             if (std::abs(k - std::round(k)) > 1e-6 * k)
-              throw InputError(file, "Geometry/Periodic",
-                               "the periodic extent " + std::to_string(L) +
-                                 " m is not a whole number of particle spacings",
-                               "domain extent = integer x Particle spacing");
+              throw InputError(
+                file,
+                "Geometry/Periodic",
+                "the periodic extent " + std::to_string(L) +
+                  " m is not a whole number of particle spacings",
+                "domain extent = integer x Particle spacing");
             cells.set_periodicity(d, s.domain.lower[d], s.domain.upper[d]);
           }
 
@@ -298,21 +327,27 @@ namespace sphcast
           st.n        = unit<dim>(to_vec<dim>(in.direction));
           st.material = in.material;
           if (!(in.radius > 0.) || !(norm(to_vec<dim>(in.direction)) > 0.))
-            throw InputError(file, "Inflow/Inlets", "inlet radius and direction must be non-zero",
+            throw InputError(file,
+                             "Inflow/Inlets",
+                             "inlet radius and direction must be non-zero",
                              "radius > 0");
           const auto t = tangents<dim>(st.n);
           const int  m = static_cast<int>(std::round(2. * in.radius / dp));
           if (m < 1)
-            throw InputError(file, "Inflow/Inlets", "inlet narrower than one particle spacing",
+            throw InputError(file,
+                             "Inflow/Inlets",
+                             "inlet narrower than one particle spacing",
                              "radius >= dp/2");
           if constexpr (dim == 2)
             for (int a = 0; a < m; ++a)
-              st.cross_section.push_back(((a + 0.5) * dp - 0.5 * m * dp) * t[0]);
+              st.cross_section.push_back(((a + 0.5) * dp - 0.5 * m * dp) *
+                                         t[0]);
           else
             for (int a = 0; a < m; ++a)
               for (int b = 0; b < m; ++b)
                 {
-                  const double u = (a + 0.5) * dp - 0.5 * m * dp, v = (b + 0.5) * dp - 0.5 * m * dp;
+                  const double u = (a + 0.5) * dp - 0.5 * m * dp,
+                               v = (b + 0.5) * dp - 0.5 * m * dp;
                   if (u * u + v * v < in.radius * in.radius)
                     st.cross_section.push_back(u * t[0] + v * t[1]);
                 }
@@ -332,14 +367,15 @@ namespace sphcast
         return false;
       };
 
-      const bool any_piston = !s.pistons.empty();
-      const Vec<dim> gdir = unit<dim>(g);
+      const bool     any_piston = !s.pistons.empty();
+      const Vec<dim> gdir       = unit<dim>(g);
       // Hydrostatic initial density per block (depth below the block top).
       std::vector<double> block_top(s.fluid_blocks.size(), inf);
       for (std::size_t b = 0; b < s.fluid_blocks.size(); ++b)
         {
-          const Vec<dim> lo_b = to_vec<dim>(s.fluid_blocks[b].box.lower), hi_b = to_vec<dim>(s.fluid_blocks[b].box.upper);
-          double top = inf;
+          const Vec<dim> lo_b = to_vec<dim>(s.fluid_blocks[b].box.lower),
+                         hi_b = to_vec<dim>(s.fluid_blocks[b].box.upper);
+          double top          = inf;
           for (int c = 0; c < (1 << dim); ++c)
             {
               Vec<dim> corner;
@@ -358,7 +394,8 @@ namespace sphcast
             x[d] = G.lattice_origin()[d] + (idx[d] + 0.5) * dp;
           bool inside_domain = true;
           for (int d = 0; d < dim; ++d)
-            if (s.periodic[d] && (x[d] < s.domain.lower[d] || x[d] >= s.domain.upper[d]))
+            if (s.periodic[d] &&
+                (x[d] < s.domain.lower[d] || x[d] >= s.domain.upper[d]))
               inside_domain = false;
           int piston = -1;
           for (std::size_t k = 0; k < s.pistons.size(); ++k)
@@ -369,8 +406,12 @@ namespace sphcast
               const double dist = G.distance(x);
               if (piston >= 0)
                 {
-                  p.add(x, Vec<dim>(), eos[0].reference_density(), eos[0].reference_density() * V0,
-                        ParticleKind::wall, 0);
+                  p.add(x,
+                        Vec<dim>(),
+                        eos[0].reference_density(),
+                        eos[0].reference_density() * V0,
+                        ParticleKind::wall,
+                        0);
                   if (any_piston)
                     piston_of.push_back(piston + 1);
                 }
@@ -378,8 +419,12 @@ namespace sphcast
                 {
                   if (!in_inlet_buffer(x))
                     {
-                      p.add(x, Vec<dim>(), eos[0].reference_density(), eos[0].reference_density() * V0,
-                            ParticleKind::wall, 0);
+                      p.add(x,
+                            Vec<dim>(),
+                            eos[0].reference_density(),
+                            eos[0].reference_density() * V0,
+                            ParticleKind::wall,
+                            0);
                       if (any_piston)
                         piston_of.push_back(0);
                     }
@@ -393,17 +438,29 @@ namespace sphcast
                   const bool cavity = block < 0 && G.in_filled_cavity(x);
                   if (block >= 0 || cavity)
                     {
-                      const unsigned mat = block >= 0 ? s.fluid_blocks[block].material : 0;
+                      const unsigned mat =
+                        block >= 0 ? s.fluid_blocks[block].material : 0;
                       if (mat >= eos.size())
-                        throw InputError(file, "Geometry/Fluid boxes", "material index out of range",
+                        throw InputError(file,
+                                         "Geometry/Fluid boxes",
+                                         "material index out of range",
                                          "0 .. number of materials - 1");
                       const double rho0  = eos[mat].reference_density();
                       double       depth = 0.;
-                      if (block >= 0 && norm(g) > 0.)
+                      // A resting (thermal-only) scene has no pressure
+                      // field: keep rho0, which the conduction reads.
+                      if (block >= 0 && norm(g) > 0. && s.flow_enabled)
                         depth = dot(x, gdir) - block_top[block];
-                      const double rho = eos[mat].density(rho0 * norm(g) * depth);
-                      p.add(x, block >= 0 ? to_vec<dim>(s.fluid_blocks[block].velocity) : Vec<dim>(),
-                            rho, rho0 * V0, ParticleKind::fluid, mat);
+                      const double rho =
+                        eos[mat].density(rho0 * norm(g) * depth);
+                      p.add(x,
+                            block >= 0 ?
+                              to_vec<dim>(s.fluid_blocks[block].velocity) :
+                              Vec<dim>(),
+                            rho,
+                            rho0 * V0,
+                            ParticleKind::fluid,
+                            mat);
                       if (any_piston)
                         piston_of.push_back(0);
                       mass_injected += rho0 * V0;
@@ -411,8 +468,10 @@ namespace sphcast
                 }
             }
           if (p.n_particles() > s.max_particles)
-            throw InputError(file, "Geometry/Particle spacing",
-                             "more than " + std::to_string(s.max_particles) + " particles",
+            throw InputError(file,
+                             "Geometry/Particle spacing",
+                             "more than " + std::to_string(s.max_particles) +
+                               " particles",
                              "a coarser spacing or a smaller scale");
           int d = 0;
           for (; d < dim; ++d)
@@ -430,11 +489,19 @@ namespace sphcast
         {
           for (unsigned l = 0; l < n_layers; ++l)
             add_inlet_layer(k, -(l + 0.5) * dp);
-          inlets[k].s_last = -0.5 * dp;
+          // s_last follows the rearmost layer, from which the next one is
+          // spaced. (It started at the front layer, -dp/2, which made the
+          // first step emit n_layers - 1 layers on top of existing ones:
+          // coincident pairs feel no force from each other, travelled as
+          // double-mass particles and were driven into the floor, the
+          // 'leaks' of FlowScene.InflowOutflowMassLedger.)
+          inlets[k].s_last = -(n_layers - 0.5) * dp;
         }
 
       if (p.n_particles() == 0 || (n_fluid_of(p) == 0 && s.inlets.empty()))
-        throw InputError(file, "Geometry/Fluid boxes", "the scene holds no fluid particle",
+        throw InputError(file,
+                         "Geometry/Fluid boxes",
+                         "the scene holds no fluid particle",
                          "fluid boxes inside the fluid space, or an inlet");
 
       // Domain for leak detection.
@@ -461,10 +528,15 @@ namespace sphcast
           std::array<long long, dim> f0, f1;
           for (int d = 0; d < dim; ++d)
             {
-              f0[d] = static_cast<long long>(std::ceil((s.fill_region.lower[d] - G.lattice_origin()[d]) / dp - 0.5));
-              f1[d] = static_cast<long long>(std::floor((s.fill_region.upper[d] - G.lattice_origin()[d]) / dp - 0.5));
+              f0[d] = static_cast<long long>(std::ceil(
+                (s.fill_region.lower[d] - G.lattice_origin()[d]) / dp - 0.5));
+              f1[d] = static_cast<long long>(std::floor(
+                (s.fill_region.upper[d] - G.lattice_origin()[d]) / dp - 0.5));
               if (f1[d] < f0[d])
-                throw InputError(file, "Probes/Fill region", "thinner than one particle spacing", "");
+                throw InputError(file,
+                                 "Probes/Fill region",
+                                 "thinner than one particle spacing",
+                                 "");
             }
           std::array<long long, dim> k = f0;
           for (;;)
@@ -490,7 +562,8 @@ namespace sphcast
 
     template <int dim>
     double
-    Simulation<dim>::Implementation::inlet_speed(const std::size_t k, const double t) const
+    Simulation<dim>::Implementation::inlet_speed(const std::size_t k,
+                                                 const double      t) const
     {
       if (s.inlets[k].flow_rate > 0.)
         return s.inlets[k].flow_rate / inlets[k].area;
@@ -499,14 +572,21 @@ namespace sphcast
 
     template <int dim>
     void
-    Simulation<dim>::Implementation::add_inlet_layer(const std::size_t k, const double s_layer)
+    Simulation<dim>::Implementation::add_inlet_layer(const std::size_t k,
+                                                     const double      s_layer)
     {
       const InletState &st   = inlets[k];
       const double      rho0 = eos[st.material].reference_density();
       const Vec<dim>    v    = inlet_speed(k, time) * st.n;
+      p.viscosity_of_new_particles = mu[st.material];
       for (const auto &c : st.cross_section)
         {
-          p.add(st.centre + c + s_layer * st.n, v, rho0, rho0 * V0, ParticleKind::inlet, st.material);
+          p.add(st.centre + c + s_layer * st.n,
+                v,
+                rho0,
+                rho0 * V0,
+                ParticleKind::inlet,
+                st.material);
           inlet_of.push_back(k + 1);
           if (!piston_of.empty())
             piston_of.push_back(0);
@@ -523,7 +603,8 @@ namespace sphcast
 
     template <int dim>
     void
-    Simulation<dim>::Implementation::renumber(const std::vector<std::uint32_t> &old_of_new)
+    Simulation<dim>::Implementation::renumber(
+      const std::vector<std::uint32_t> &old_of_new)
     {
       p.renumber(old_of_new);
       auto permute = [&](auto &a) {
@@ -549,11 +630,14 @@ namespace sphcast
       double dt = s.max_time_step > 0. ? s.max_time_step : inf;
       if (s.flow_enabled)
         {
-          double v2 = 0., a2 = 0.;
+          double            v2 = 0., a2 = 0.;
           const std::size_t n = p.n_particles();
-#pragma omp parallel for num_threads(n_threads) reduction(max : v2, a2) schedule(static)
+#pragma omp parallel for num_threads(n_threads) reduction(max       \
+                                                          : v2, a2) \
+  schedule(static)
           for (std::size_t i = 0; i < n; ++i)
-            if (p.kind[i] == ParticleKind::fluid || p.kind[i] == ParticleKind::inlet)
+            if (p.kind[i] == ParticleKind::fluid ||
+                p.kind[i] == ParticleKind::inlet)
               {
                 v2 = std::max(v2, norm_square(p.velocity[i]));
                 a2 = std::max(a2, norm_square(p.acceleration[i]));
@@ -568,21 +652,39 @@ namespace sphcast
           // 3 xi/(d+2) times faster than shear ones. Without this factor a
           // Poiseuille channel at 0.125 h^2/nu drifts away from the solution
           // (L2 error 93 % at t = L^2/nu; 0.66 % with it).
-          const double stiffness =
-            s.viscosity == ViscosityModel::cleary1998 ? 3. * xi / (dim + 2.) : 1.;
-          if (s.viscosity != ViscosityModel::none)
+          const double stiffness = s.viscosity == ViscosityModel::cleary1998 ?
+                                     3. * xi / (dim + 2.) :
+                                     1.;
+          if (s.viscosity != ViscosityModel::none && p.viscosity.empty())
             for (std::size_t m = 0; m < mu.size(); ++m)
               if (mu[m] > 0.)
+                dt =
+                  std::min(dt,
+                           s.cfl_viscous * h * h * eos[m].reference_density() /
+                             (mu[m] * stiffness));
+          // Per-particle viscosity (mushy melt): the largest kinematic
+          // viscosity of the moving particles sets the limit.
+          if (s.viscosity != ViscosityModel::none && !p.viscosity.empty())
+            {
+              double nu_max = 0.;
+#pragma omp parallel for num_threads(n_threads) reduction(max \
+                                                          : nu_max) \
+  schedule(static)
+              for (std::size_t i = 0; i < n; ++i)
+                if (p.kind[i] == ParticleKind::fluid)
+                  nu_max = std::max(nu_max, p.viscosity[i] / p.density[i]);
+              if (nu_max > 0.)
                 dt = std::min(dt,
-                              s.cfl_viscous * h * h * eos[m].reference_density() /
-                                (mu[m] * stiffness));
+                              s.cfl_viscous * h * h / (nu_max * stiffness));
+            }
         }
       const StepContext<dim> ctx = context();
       for (const auto &m : modules)
         dt = std::min(dt, m->max_time_step(ctx));
       if (!(dt < inf))
-        throw std::logic_error("Simulation::step: no physics limits the time step; "
-                               "set Flow/Maximum time step");
+        throw std::logic_error(
+          "Simulation::step: no physics limits the time step; "
+          "set Flow/Maximum time step");
       return dt;
     }
 
@@ -617,7 +719,8 @@ namespace sphcast
       for (std::size_t i = 0; i < n; ++i)
         if (p.kind[i] == ParticleKind::fluid)
           p.pressure[i] = eos[p.material[i]].pressure(p.density[i]);
-      const bool shepard_now = s.shepard_interval > 0 && steps > 0 && steps % s.shepard_interval == 0;
+      const bool shepard_now =
+        s.shepard_interval > 0 && steps > 0 && steps % s.shepard_interval == 0;
       if (s.kernel == KernelType::cubic_spline)
         {
           const CubicSplineKernel<dim> W(h);
@@ -645,8 +748,8 @@ namespace sphcast
     void
     Simulation<dim>::Implementation::boundary_extrapolation(const Kernel &W)
     {
-      const std::size_t n = p.n_particles();
-      const bool adami = s.boundary == BoundaryModel::adami2012;
+      const std::size_t n     = p.n_particles();
+      const bool        adami = s.boundary == BoundaryModel::adami2012;
 #pragma omp parallel for num_threads(n_threads) schedule(static)
       for (std::size_t w = 0; w < n; ++w)
         {
@@ -658,15 +761,22 @@ namespace sphcast
           if (!piston_of.empty() && piston_of[w] > 0)
             {
               const auto &pi = s.pistons[piston_of[w] - 1];
-              a_w = table_slope(pi.speed_table, time) * unit<dim>(to_vec<dim>(pi.direction));
+              a_w            = table_slope(pi.speed_table, time) *
+                    unit<dim>(to_vec<dim>(pi.direction));
             }
-          else if (!inlet_of.empty() && inlet_of[w] > 0 && s.inlets[inlet_of[w] - 1].flow_rate <= 0.)
-            a_w = table_slope(s.inlets[inlet_of[w] - 1].speed_table, time) * inlets[inlet_of[w] - 1].n;
-          const Vec<dim> ga = g - a_w;
+          else if (!inlet_of.empty() && inlet_of[w] > 0 &&
+                   s.inlets[inlet_of[w] - 1].flow_rate <= 0.)
+            a_w = table_slope(s.inlets[inlet_of[w] - 1].speed_table, time) *
+                  inlets[inlet_of[w] - 1].n;
+          const Vec<dim> ga    = g - a_w;
           double         sum_w = 0., sum_p = 0.;
           Vec<dim>       sum_rho_r, sum_v;
-          cells.for_each_neighbour(w, p.position, support,
-                                   [&](const std::size_t f, const Vec<dim> &r, const double rn) {
+          cells.for_each_neighbour(w,
+                                   p.position,
+                                   support,
+                                   [&](const std::size_t f,
+                                       const Vec<dim>   &r,
+                                       const double      rn) {
                                      if (p.kind[f] != ParticleKind::fluid)
                                        return;
                                      const double Wwf = W.value(rn);
@@ -675,14 +785,17 @@ namespace sphcast
                                      sum_rho_r += (p.density[f] * Wwf) * r;
                                      sum_v += Wwf * p.velocity[f];
                                    });
-          const TaitEquationOfState &e = eos[p.kind[w] == ParticleKind::wall ? 0 : p.material[w]];
+          const TaitEquationOfState &e =
+            eos[p.kind[w] == ParticleKind::wall ? 0 : p.material[w]];
           if (sum_w > 0. && adami)
             {
               const double pw = (sum_p + dot(ga, sum_rho_r)) / sum_w;
               p.pressure[w]   = pw;
               // Tension below -B has no density; keep the wall just above it.
-              p.density[w] = std::max(e.density(pw), 0.5 * e.reference_density());
-              wall_viscous_velocity[w] = 2. * p.velocity[w] - (1. / sum_w) * sum_v;
+              p.density[w] =
+                std::max(e.density(pw), 0.5 * e.reference_density());
+              wall_viscous_velocity[w] =
+                2. * p.velocity[w] - (1. / sum_w) * sum_v;
             }
           else
             {
@@ -704,7 +817,8 @@ namespace sphcast
       const bool        adami   = s.boundary == BoundaryModel::adami2012;
       const double      rho_ref = eos[0].reference_density();
       const DensityDiffusionMolteni2009<dim>   molteni(s.delta, h, c0, eta2);
-      const DensityDiffusionFourtakas2019<dim> fourtakas(s.delta, h, c0, eta2, rho_ref, g, s.tait_gamma);
+      const DensityDiffusionFourtakas2019<dim> fourtakas(
+        s.delta, h, c0, eta2, rho_ref, g, s.tait_gamma);
       const DensityDiffusion dd = s.density_diffusion;
 #pragma omp parallel for num_threads(n_threads) schedule(static)
       for (std::size_t i = 0; i < n; ++i)
@@ -719,21 +833,26 @@ namespace sphcast
           // Walls weigh rho0 V0 like the fluid (see momentum_rates()).
           const double m0_i = eos[p.material[i]].reference_density() * V0;
           double       drho = 0.;
-          cells.for_each_neighbour(i, p.position, support,
-                                   [&](const std::size_t j, const Vec<dim> &r, const double rn) {
-                                     const double F = W.gradient_factor(rn);
-                                     if (p.kind[j] == ParticleKind::fluid)
-                                       {
-                                         const double m_j = p.mass[j];
-                                         drho += m_j * dot(v_i - p.velocity[j], r) * F;
-                                         if (dd == DensityDiffusion::fourtakas2019)
-                                           drho += fourtakas.rate(rho_i, p.density[j], r, rn * rn, m_j / p.density[j], F);
-                                         else if (dd == DensityDiffusion::molteni2009)
-                                           drho += molteni.rate(rho_i, p.density[j], r, rn * rn, m_j / p.density[j], F);
-                                       }
-                                     else if (adami)
-                                       drho += m0_i * dot(v_i - p.velocity[j], r) * F;
-                                   });
+          cells.for_each_neighbour(
+            i,
+            p.position,
+            support,
+            [&](const std::size_t j, const Vec<dim> &r, const double rn) {
+              const double F = W.gradient_factor(rn);
+              if (p.kind[j] == ParticleKind::fluid)
+                {
+                  const double m_j = p.mass[j];
+                  drho += m_j * dot(v_i - p.velocity[j], r) * F;
+                  if (dd == DensityDiffusion::fourtakas2019)
+                    drho += fourtakas.rate(
+                      rho_i, p.density[j], r, rn * rn, m_j / p.density[j], F);
+                  else if (dd == DensityDiffusion::molteni2009)
+                    drho += molteni.rate(
+                      rho_i, p.density[j], r, rn * rn, m_j / p.density[j], F);
+                }
+              else if (adami)
+                drho += m0_i * dot(v_i - p.velocity[j], r) * F;
+            });
           p.density_rate[i] = drho;
         }
     }
@@ -745,12 +864,13 @@ namespace sphcast
     void
     Simulation<dim>::Implementation::momentum_rates(const Kernel &W)
     {
-      const std::size_t n     = p.n_particles();
-      const bool        adami = s.boundary == BoundaryModel::adami2012;
+      const std::size_t n       = p.n_particles();
+      const bool        adami   = s.boundary == BoundaryModel::adami2012;
       const bool        no_slip = s.slip == SlipCondition::no_slip;
       const ViscosityCleary1998<dim> cleary(xi, eta2);
       const ViscosityMorris1997<dim> morris(eta2);
       const ViscosityModel           visc = s.viscosity;
+      const bool per_particle_mu           = !p.viscosity.empty();
       // Monaghan (1994) repulsion with r0 = dp and D = 0.1 c0^2: strong
       // enough to stop a particle at the sound speed's tenth (the flow's
       // scale), soft enough that its stiffness 8 D/r0^2 stays inside the
@@ -768,64 +888,85 @@ namespace sphcast
           const double   rho_i = p.density[i];
           const double   P_i   = p.pressure[i] / (rho_i * rho_i);
           const Vec<dim> v_i   = p.velocity[i];
-          const double   mu_i  = mu[p.material[i]];
+          const double   mu_i =
+            per_particle_mu ? p.viscosity[i] : mu[p.material[i]];
           // Wall mass rho0 V0 like the fluid's: a wall particle at the
           // fluid's pressure then has the fluid's volume m/rho, and
           // sum_j V_j grad W stays zero across the wall. A fixed wall volume
           // (mass rho_w V0) pushes the fluid off the wall with a force
           // ~ P^2/(rho c^2) (measured: 0.6 m/s^2 at 10 cm of water).
-          const double m0_i        = eos[p.material[i]].reference_density() * V0;
+          const double m0_i = eos[p.material[i]].reference_density() * V0;
           Vec<dim>     a;
           std::size_t  local_pairs = 0;
-          cells.for_each_neighbour(i, p.position, support,
-                                   [&](const std::size_t j, const Vec<dim> &r, const double rn) {
-                                     ++local_pairs;
-                                     const double F  = W.gradient_factor(rn);
-                                     const double r2 = rn * rn;
-                                     if (p.kind[j] == ParticleKind::fluid)
-                                       {
-                                         const double   rho_j = p.density[j];
-                                         const double   m_j   = p.mass[j];
-                                         const double   P_j   = p.pressure[j] / (rho_j * rho_j);
-                                         a -= (m_j * (P_i + P_j) * F) * r;
-                                         const double mu_j = mu[p.material[j]];
-                                         if (visc == ViscosityModel::cleary1998 && mu_i + mu_j > 0.)
-                                           a += cleary.acceleration(v_i - p.velocity[j], r, r2, m_j, rho_i, rho_j,
-                                                                    4. * mu_i * mu_j / (mu_i + mu_j), F);
-                                         else if (visc == ViscosityModel::morris1997)
-                                           a += morris.acceleration(v_i - p.velocity[j], r2, m_j, rho_i, rho_j, mu_i + mu_j, F);
-                                       }
-                                     else if (adami)
-                                       {
-                                         const double rho_j = p.density[j];
-                                         const double P_j   = p.pressure[j] / (rho_j * rho_j);
-                                         a -= (m0_i * (P_i + P_j) * F) * r;
-                                         if (no_slip && mu_i > 0.)
-                                           {
-                                             const Vec<dim> v_ij = v_i - wall_viscous_velocity[j];
-                                             if (visc == ViscosityModel::cleary1998)
-                                               a += cleary.acceleration(v_ij, r, r2, m0_i, rho_i, rho_j, 2. * mu_i, F);
-                                             else if (visc == ViscosityModel::morris1997)
-                                               a += morris.acceleration(v_ij, r2, m0_i, rho_i, rho_j, 2. * mu_i, F);
-                                           }
-                                       }
-                                     else
-                                       {
-                                         if (rn < r0)
-                                           {
-                                             const double q2 = r0 * r0 / r2, q4 = q2 * q2;
-                                             a += (D * (q4 * q4 * q4 - q4) / r2) * r;
-                                           }
-                                         if (no_slip && mu_i > 0.)
-                                           {
-                                             const Vec<dim> v_ij = v_i - p.velocity[j];
-                                             if (visc == ViscosityModel::cleary1998)
-                                               a += cleary.acceleration(v_ij, r, r2, m0_i, rho_i, rho_i, 2. * mu_i, F);
-                                             else if (visc == ViscosityModel::morris1997)
-                                               a += morris.acceleration(v_ij, r2, m0_i, rho_i, rho_i, 2. * mu_i, F);
-                                           }
-                                       }
-                                   });
+          cells.for_each_neighbour(
+            i,
+            p.position,
+            support,
+            [&](const std::size_t j, const Vec<dim> &r, const double rn) {
+              ++local_pairs;
+              const double F  = W.gradient_factor(rn);
+              const double r2 = rn * rn;
+              if (p.kind[j] == ParticleKind::fluid)
+                {
+                  const double rho_j = p.density[j];
+                  const double m_j   = p.mass[j];
+                  const double P_j   = p.pressure[j] / (rho_j * rho_j);
+                  a -= (m_j * (P_i + P_j) * F) * r;
+                  const double mu_j =
+                    per_particle_mu ? p.viscosity[j] : mu[p.material[j]];
+                  if (visc == ViscosityModel::cleary1998 && mu_i + mu_j > 0.)
+                    a += cleary.acceleration(v_i - p.velocity[j],
+                                             r,
+                                             r2,
+                                             m_j,
+                                             rho_i,
+                                             rho_j,
+                                             4. * mu_i * mu_j / (mu_i + mu_j),
+                                             F);
+                  else if (visc == ViscosityModel::morris1997)
+                    a += morris.acceleration(v_i - p.velocity[j],
+                                             r2,
+                                             m_j,
+                                             rho_i,
+                                             rho_j,
+                                             mu_i + mu_j,
+                                             F);
+                }
+              else if (adami)
+                {
+                  const double rho_j = p.density[j];
+                  const double P_j   = p.pressure[j] / (rho_j * rho_j);
+                  a -= (m0_i * (P_i + P_j) * F) * r;
+                  if (no_slip && mu_i > 0.)
+                    {
+                      const Vec<dim> v_ij = v_i - wall_viscous_velocity[j];
+                      if (visc == ViscosityModel::cleary1998)
+                        a += cleary.acceleration(
+                          v_ij, r, r2, m0_i, rho_i, rho_j, 2. * mu_i, F);
+                      else if (visc == ViscosityModel::morris1997)
+                        a += morris.acceleration(
+                          v_ij, r2, m0_i, rho_i, rho_j, 2. * mu_i, F);
+                    }
+                }
+              else
+                {
+                  if (rn < r0)
+                    {
+                      const double q2 = r0 * r0 / r2, q4 = q2 * q2;
+                      a += (D * (q4 * q4 * q4 - q4) / r2) * r;
+                    }
+                  if (no_slip && mu_i > 0.)
+                    {
+                      const Vec<dim> v_ij = v_i - p.velocity[j];
+                      if (visc == ViscosityModel::cleary1998)
+                        a += cleary.acceleration(
+                          v_ij, r, r2, m0_i, rho_i, rho_i, 2. * mu_i, F);
+                      else if (visc == ViscosityModel::morris1997)
+                        a += morris.acceleration(
+                          v_ij, r2, m0_i, rho_i, rho_i, 2. * mu_i, F);
+                    }
+                }
+            });
           p.acceleration[i] = a + g;
           pairs += local_pairs;
         }
@@ -850,9 +991,14 @@ namespace sphcast
           if (p.kind[i] != ParticleKind::fluid)
             continue;
           double num = p.mass[i] * W0, den = p.mass[i] / p.density[i] * W0;
-          cells.for_each_neighbour(i, p.position, support,
-                                   [&](const std::size_t j, const Vec<dim> &, const double rn) {
-                                     if (p.kind[j] != ParticleKind::fluid || p.material[j] != p.material[i])
+          cells.for_each_neighbour(i,
+                                   p.position,
+                                   support,
+                                   [&](const std::size_t j,
+                                       const Vec<dim> &,
+                                       const double rn) {
+                                     if (p.kind[j] != ParticleKind::fluid ||
+                                         p.material[j] != p.material[i])
                                        return;
                                      const double Wij = W.value(rn);
                                      num += p.mass[j] * Wij;
@@ -879,11 +1025,14 @@ namespace sphcast
           // Arrived when the fluid's kernel-weighted volume fraction at the
           // probe exceeds one half: the free surface has passed it.
           double filled = 0.;
-          cells.for_each_point_near(to_vec<dim>(s.probes[k].point), p.position, support,
-                                    [&](const std::size_t j, const Vec<dim> &, const double rn) {
-                                      if (p.kind[j] == ParticleKind::fluid)
-                                        filled += p.mass[j] / p.density[j] * W.value(rn);
-                                    });
+          cells.for_each_point_near(
+            to_vec<dim>(s.probes[k].point),
+            p.position,
+            support,
+            [&](const std::size_t j, const Vec<dim> &, const double rn) {
+              if (p.kind[j] == ParticleKind::fluid)
+                filled += p.mass[j] / p.density[j] * W.value(rn);
+            });
           if (filled >= 0.5)
             arrival[k] = time;
         }
@@ -923,7 +1072,7 @@ namespace sphcast
             const auto &st = inlets[inlet_of[i] - 1];
             if (dot(p.position[i] - st.centre, st.n) > 0.)
               {
-                p.kind[i] = ParticleKind::fluid;
+                p.kind[i]   = ParticleKind::fluid;
                 inlet_of[i] = 0;
                 mass_injected += p.mass[i];
               }
@@ -935,7 +1084,7 @@ namespace sphcast
         {
           const double speed = inlet_speed(k, time + dt);
           inlets[k].s_last += inlet_speed(k, time + 0.5 * dt) * dt;
-          const double s_min = -(n_layers - 0.5) * dp;
+          const double      s_min = -(n_layers - 0.5) * dp;
           const std::size_t begin = p.n_particles();
           while (inlets[k].s_last - dp >= s_min - 1e-9 * dp)
             {
@@ -950,7 +1099,7 @@ namespace sphcast
           if (end > begin)
             {
               wall_viscous_velocity.resize(end);
-              cells_valid = false;
+              cells_valid          = false;
               StepContext<dim> ctx = context();
               for (auto &m : modules)
                 m->added(ctx, begin, end);
@@ -1010,11 +1159,11 @@ namespace sphcast
     double
     Simulation<dim>::step()
     {
-      Implementation &I = *impl;
-      auto           &p = I.p;
-      const double    dt = I.stable_time_step();
-      I.last_dt          = dt;
-      const std::size_t n = p.n_particles();
+      Implementation &I      = *impl;
+      auto           &p      = I.p;
+      const double    dt     = I.stable_time_step();
+      I.last_dt              = dt;
+      const std::size_t n    = p.n_particles();
       const bool        flow = I.s.flow_enabled;
 
       if (flow)
@@ -1039,7 +1188,8 @@ namespace sphcast
             {
               const auto    &pi = I.s.pistons[k];
               const Vec<dim> e  = unit<dim>(to_vec<dim>(pi.direction));
-              const double   v_mid = table_value(pi.speed_table, I.time + 0.5 * dt);
+              const double   v_mid =
+                table_value(pi.speed_table, I.time + 0.5 * dt);
               for (std::size_t i = 0; i < n; ++i)
                 if (I.piston_of[i] == k + 1)
                   {
@@ -1051,9 +1201,11 @@ namespace sphcast
           for (int d = 0; d < dim; ++d)
             if (I.s.periodic[d])
               {
-                const double lo = I.s.domain.lower[d], L = I.s.domain.upper[d] - lo;
+                const double lo = I.s.domain.lower[d],
+                             L  = I.s.domain.upper[d] - lo;
                 for (std::size_t i = 0; i < n; ++i)
-                  p.position[i][d] -= L * std::floor((p.position[i][d] - lo) / L);
+                  p.position[i][d] -=
+                    L * std::floor((p.position[i][d] - lo) / L);
               }
           I.inflow_outflow(dt);
           I.cells_valid = false;
@@ -1132,8 +1284,9 @@ namespace sphcast
     std::size_t
     Simulation<dim>::n_fluid_particles() const
     {
-      return static_cast<std::size_t>(
-        std::count(impl->p.kind.begin(), impl->p.kind.end(), ParticleKind::fluid));
+      return static_cast<std::size_t>(std::count(impl->p.kind.begin(),
+                                                 impl->p.kind.end(),
+                                                 ParticleKind::fluid));
     }
 
     template <int dim>
@@ -1143,13 +1296,17 @@ namespace sphcast
       const Implementation &I = *impl;
       const auto           &p = I.p;
       Diagnostics           r;
-      double                ke = 0., pe = 0., ee = 0., mass = 0., err = 0., v2 = 0.;
-      std::size_t           in_fill = 0;
-      const bool            fill = I.fill_capacity > 0;
-      const std::size_t     n    = p.n_particles();
+      double            ke = 0., pe = 0., ee = 0., mass = 0., err = 0., v2 = 0.;
+      std::size_t       in_fill = 0;
+      const bool        fill    = I.fill_capacity > 0;
+      const std::size_t n       = p.n_particles();
 #pragma omp parallel for num_threads(I.n_threads) reduction(+ : ke, pe, ee, mass, in_fill) reduction(max : err, v2) schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         {
+          // Frozen melt stays in the mass ledger (it is still inside) but
+          // neither moves nor stores elastic energy.
+          if (p.kind[i] == ParticleKind::frozen)
+            mass += p.mass[i];
           if (p.kind[i] != ParticleKind::fluid)
             continue;
           const double m = p.mass[i];
@@ -1158,8 +1315,9 @@ namespace sphcast
           pe -= m * dot(I.g, p.position[i]);
           ee += m * e.specific_elastic_energy(p.density[i]);
           mass += m;
-          err = std::max(err, std::abs(p.density[i] / e.reference_density() - 1.));
-          v2  = std::max(v2, norm_square(p.velocity[i]));
+          err =
+            std::max(err, std::abs(p.density[i] / e.reference_density() - 1.));
+          v2 = std::max(v2, norm_square(p.velocity[i]));
           if (fill && in_box<dim>(p.position[i], I.s.fill_region))
             ++in_fill;
         }
@@ -1172,7 +1330,9 @@ namespace sphcast
       r.n_leaked          = I.n_leaked;
       r.max_density_error = err;
       r.max_speed         = std::sqrt(v2);
-      r.fill_fraction     = fill ? std::min(1., static_cast<double>(in_fill) / I.fill_capacity) : 0.;
+      r.fill_fraction =
+        fill ? std::min(1., static_cast<double>(in_fill) / I.fill_capacity) :
+               0.;
       return r;
     }
 
@@ -1191,8 +1351,9 @@ namespace sphcast
             names.push_back("viscosity_cleary1998");
           else if (s.viscosity == ViscosityModel::morris1997)
             names.push_back("viscosity_morris1997");
-          names.push_back(s.boundary == BoundaryModel::adami2012 ? "boundary_adami2012" :
-                                                                   "boundary_monaghan1994");
+          names.push_back(s.boundary == BoundaryModel::adami2012 ?
+                            "boundary_adami2012" :
+                            "boundary_monaghan1994");
           if (s.density_diffusion == DensityDiffusion::molteni2009)
             names.push_back("delta_sph_molteni2009");
           else if (s.density_diffusion == DensityDiffusion::fourtakas2019)
@@ -1272,9 +1433,10 @@ namespace sphcast
     {
       const Implementation &I = *impl;
       const std::size_t     n = std::max<std::size_t>(I.p.n_particles(), 1);
-      const std::size_t bytes = I.p.memory_consumption() + I.cells.memory_consumption() +
-                                I.wall_viscous_velocity.capacity() * sizeof(Vec<dim>) +
-                                I.piston_of.capacity() + I.inlet_of.capacity();
+      const std::size_t     bytes =
+        I.p.memory_consumption() + I.cells.memory_consumption() +
+        I.wall_viscous_velocity.capacity() * sizeof(Vec<dim>) +
+        I.piston_of.capacity() + I.inlet_of.capacity();
       return static_cast<double>(bytes) / n;
     }
 

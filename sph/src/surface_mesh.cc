@@ -1,6 +1,3 @@
-#include <sphcast/common/input_error.h>
-#include <sphcast/sph/surface_mesh.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -8,6 +5,8 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <sphcast/common/input_error.h>
+#include <sphcast/sph/surface_mesh.h>
 #include <sstream>
 
 namespace sphcast
@@ -69,11 +68,15 @@ namespace sphcast
       }
 
       std::vector<std::array<Vec<3>, 3>>
-      read_stl(const std::string &name, const std::string &input, const std::string &parameter)
+      read_stl(const std::string &name,
+               const std::string &input,
+               const std::string &parameter)
       {
         std::ifstream in(name, std::ios::binary);
         if (!in)
-          throw InputError(input, parameter, "cannot open surface file '" + name + "'",
+          throw InputError(input,
+                           parameter,
+                           "cannot open surface file '" + name + "'",
                            "a readable STL file");
         std::string bytes((std::istreambuf_iterator<char>(in)),
                           std::istreambuf_iterator<char>());
@@ -92,14 +95,17 @@ namespace sphcast
                     for (int d = 0; d < 3; ++d)
                       {
                         float f;
-                        std::memcpy(&f, bytes.data() + 84 + 50 * t + 12 + 12 * v + 4 * d, 4);
+                        std::memcpy(&f,
+                                    bytes.data() + 84 + 50 * t + 12 + 12 * v +
+                                      4 * d,
+                                    4);
                         triangles[t][v][d] = f;
                       }
                 return triangles;
               }
           }
-        std::istringstream text(bytes);
-        std::string        word;
+        std::istringstream    text(bytes);
+        std::string           word;
         std::array<Vec<3>, 3> tri;
         int                   n_vertex = 0;
         while (text >> word)
@@ -107,8 +113,10 @@ namespace sphcast
             {
               for (int d = 0; d < 3; ++d)
                 if (!(text >> tri[n_vertex][d]))
-                  throw InputError(input, parameter,
-                                   "malformed vertex in ASCII STL '" + name + "'",
+                  throw InputError(input,
+                                   parameter,
+                                   "malformed vertex in ASCII STL '" + name +
+                                     "'",
                                    "vertex x y z");
               if (++n_vertex == 3)
                 {
@@ -117,17 +125,23 @@ namespace sphcast
                 }
             }
         if (n_vertex != 0)
-          throw InputError(input, parameter, "ASCII STL '" + name + "' ends inside a facet",
+          throw InputError(input,
+                           parameter,
+                           "ASCII STL '" + name + "' ends inside a facet",
                            "facets of three vertices");
         return triangles;
       }
 
       std::vector<std::array<Vec<2>, 2>>
-      read_polyline(const std::string &name, const std::string &input, const std::string &parameter)
+      read_polyline(const std::string &name,
+                    const std::string &input,
+                    const std::string &parameter)
       {
         std::ifstream in(name);
         if (!in)
-          throw InputError(input, parameter, "cannot open polyline file '" + name + "'",
+          throw InputError(input,
+                           parameter,
+                           "cannot open polyline file '" + name + "'",
                            "a readable file of 'x y' lines");
         std::vector<Vec<2>> points;
         std::string         line;
@@ -146,9 +160,10 @@ namespace sphcast
             if (!(s >> p[0]))
               continue;
             if (!(s >> p[1]))
-              throw InputError(input, parameter,
-                               "line " + std::to_string(line_no) + " of '" + name +
-                                 "' has one number",
+              throw InputError(input,
+                               parameter,
+                               "line " + std::to_string(line_no) + " of '" +
+                                 name + "' has one number",
                                "'x y' per line");
             points.push_back(p);
           }
@@ -173,9 +188,12 @@ namespace sphcast
       else
         facets = read_polyline(file, input_file, parameter);
       if (facets.size() < (dim == 3 ? 4u : 3u))
-        throw InputError(input_file, parameter,
-                         "surface '" + file + "' has too few facets to enclose a volume",
-                         dim == 3 ? "a closed STL surface" : "a closed polyline");
+        throw InputError(input_file,
+                         parameter,
+                         "surface '" + file +
+                           "' has too few facets to enclose a volume",
+                         dim == 3 ? "a closed STL surface" :
+                                    "a closed polyline");
       for (auto &f : facets)
         for (auto &v : f)
           v = scale * v + translation;
@@ -199,9 +217,12 @@ namespace sphcast
       if constexpr (dim == 2)
         {
           if (norm(facets.front()[0] - facets.back()[1]) > tol)
-            throw InputError(input_file, parameter,
-                             "polyline '" + file + "' is not closed (last point differs from the first)",
-                             "a closed polyline: repeat the first point at the end");
+            throw InputError(
+              input_file,
+              parameter,
+              "polyline '" + file +
+                "' is not closed (last point differs from the first)",
+              "a closed polyline: repeat the first point at the end");
         }
       else
         {
@@ -217,7 +238,8 @@ namespace sphcast
             {
               std::array<unsigned, 3> idx;
               for (int v = 0; v < 3; ++v)
-                idx[v] = vertex_index.emplace(key(f[v]), vertex_index.size()).first->second;
+                idx[v] = vertex_index.emplace(key(f[v]), vertex_index.size())
+                           .first->second;
               for (int e = 0; e < 3; ++e)
                 {
                   unsigned a = idx[e], b = idx[(e + 1) % 3];
@@ -230,8 +252,10 @@ namespace sphcast
           for (const auto &e : edge_count)
             n_bad += e.second != 2;
           if (n_bad > 0)
-            throw InputError(input_file, parameter,
-                             "surface '" + file + "' is not closed: " + std::to_string(n_bad) +
+            throw InputError(input_file,
+                             parameter,
+                             "surface '" + file +
+                               "' is not closed: " + std::to_string(n_bad) +
                                " edges are not shared by exactly two triangles",
                              "a closed (watertight) STL surface");
         }
@@ -257,7 +281,8 @@ namespace sphcast
       std::size_t total = 1;
       for (int d = 0; d < dim; ++d)
         {
-          n_cells[d] = static_cast<int>(std::floor((extent[d] + 2 * band_) / cell)) + 1;
+          n_cells[d] =
+            static_cast<int>(std::floor((extent[d] + 2 * band_) / cell)) + 1;
           total *= n_cells[d];
         }
       buckets.assign(total, {});
@@ -272,8 +297,14 @@ namespace sphcast
                   a = std::min(a, v[d]);
                   b = std::max(b, v[d]);
                 }
-              lo[d] = std::clamp(static_cast<int>(std::floor((a - band_ - (lower_[d] - band_)) / cell)), 0, n_cells[d] - 1);
-              hi[d] = std::clamp(static_cast<int>(std::floor((b + band_ - (lower_[d] - band_)) / cell)), 0, n_cells[d] - 1);
+              lo[d] = std::clamp(static_cast<int>(std::floor(
+                                   (a - band_ - (lower_[d] - band_)) / cell)),
+                                 0,
+                                 n_cells[d] - 1);
+              hi[d] = std::clamp(static_cast<int>(std::floor(
+                                   (b + band_ - (lower_[d] - band_)) / cell)),
+                                 0,
+                                 n_cells[d] - 1);
             }
           if constexpr (dim == 2)
             {
@@ -286,7 +317,10 @@ namespace sphcast
               for (int k = lo[2]; k <= hi[2]; ++k)
                 for (int j = lo[1]; j <= hi[1]; ++j)
                   for (int i = lo[0]; i <= hi[0]; ++i)
-                    buckets[(static_cast<std::size_t>(k) * n_cells[1] + j) * n_cells[0] + i].push_back(f);
+                    buckets[(static_cast<std::size_t>(k) * n_cells[1] + j) *
+                              n_cells[0] +
+                            i]
+                      .push_back(f);
             }
         }
       // Ray buckets over the directions across x (y in 2D, y-z in 3D).
@@ -308,8 +342,14 @@ namespace sphcast
                   a = std::min(a, v[d]);
                   b = std::max(b, v[d]);
                 }
-              lo[d] = std::clamp(static_cast<int>(std::floor((a - (lower_[d] - band_)) / cell)), 0, n_ray[d] - 1);
-              hi[d] = std::clamp(static_cast<int>(std::floor((b - (lower_[d] - band_)) / cell)), 0, n_ray[d] - 1);
+              lo[d] = std::clamp(static_cast<int>(std::floor(
+                                   (a - (lower_[d] - band_)) / cell)),
+                                 0,
+                                 n_ray[d] - 1);
+              hi[d] = std::clamp(static_cast<int>(std::floor(
+                                   (b - (lower_[d] - band_)) / cell)),
+                                 0,
+                                 n_ray[d] - 1);
             }
           if constexpr (dim == 2)
             {
@@ -327,12 +367,14 @@ namespace sphcast
 
     template <int dim>
     double
-    SurfaceMesh<dim>::unsigned_distance(const Vec<dim> &x, const double limit) const
+    SurfaceMesh<dim>::unsigned_distance(const Vec<dim> &x,
+                                        const double    limit) const
     {
       std::size_t c = 0;
       for (int d = dim - 1; d >= 0; --d)
         {
-          const int cd = static_cast<int>(std::floor((x[d] - (lower_[d] - band_)) / cell));
+          const int cd =
+            static_cast<int>(std::floor((x[d] - (lower_[d] - band_)) / cell));
           if (cd < 0 || cd >= n_cells[d])
             return limit;
           c = c * n_cells[d] + cd;
@@ -353,8 +395,11 @@ namespace sphcast
       std::size_t c = 0;
       for (int d = dim - 1; d >= 1; --d)
         {
-          const int cd = std::clamp(static_cast<int>(std::floor((x[d] - (lower_[d] - band_)) / cell)), 0, n_ray[d] - 1);
-          c = c * n_ray[d] + cd;
+          const int cd = std::clamp(static_cast<int>(std::floor(
+                                      (x[d] - (lower_[d] - band_)) / cell)),
+                                    0,
+                                    n_ray[d] - 1);
+          c            = c * n_ray[d] + cd;
         }
       unsigned crossings = 0;
       if constexpr (dim == 2)
@@ -377,19 +422,25 @@ namespace sphcast
           // its size: facets tile the projection, so a generic ray crosses
           // each sheet exactly once.
           const double size = norm(upper_ - lower_);
-          const double y = x[1] + 1.2345678e-7 * size, z = x[2] + 2.3456789e-7 * size;
+          const double y    = x[1] + 1.2345678e-7 * size,
+                       z    = x[2] + 2.3456789e-7 * size;
           for (const unsigned f : ray_buckets[c])
             {
-              const auto &t = facets[f];
-              const double d  = (t[1][1] - t[0][1]) * (t[2][2] - t[0][2]) -
+              const auto  &t = facets[f];
+              const double d = (t[1][1] - t[0][1]) * (t[2][2] - t[0][2]) -
                                (t[2][1] - t[0][1]) * (t[1][2] - t[0][2]);
               if (d == 0.)
                 continue;
-              const double u = ((y - t[0][1]) * (t[2][2] - t[0][2]) - (t[2][1] - t[0][1]) * (z - t[0][2])) / d;
-              const double v = ((t[1][1] - t[0][1]) * (z - t[0][2]) - (y - t[0][1]) * (t[1][2] - t[0][2])) / d;
+              const double u = ((y - t[0][1]) * (t[2][2] - t[0][2]) -
+                                (t[2][1] - t[0][1]) * (z - t[0][2])) /
+                               d;
+              const double v = ((t[1][1] - t[0][1]) * (z - t[0][2]) -
+                                (y - t[0][1]) * (t[1][2] - t[0][2])) /
+                               d;
               if (u < 0. || v < 0. || u + v > 1.)
                 continue;
-              const double xc = t[0][0] + u * (t[1][0] - t[0][0]) + v * (t[2][0] - t[0][0]);
+              const double xc =
+                t[0][0] + u * (t[1][0] - t[0][0]) + v * (t[2][0] - t[0][0]);
               crossings += xc > x[0];
             }
         }

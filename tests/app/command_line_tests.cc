@@ -2,6 +2,9 @@
 #include <command_runner.h>
 #include <gtest/gtest.h>
 
+#include <sstream>
+#include <vector>
+
 using namespace sphcast::testing;
 
 TEST(CommandLine, HelpListsEverySubCommand)
@@ -26,35 +29,31 @@ TEST(CommandLine, ParamsDocumentsEveryParameter)
     {
       const auto r = run_sphcast("params " + which, fresh_directory("params"));
       ASSERT_EQ(r.exit_status, 0) << r.err;
-      // deal.II's Text format: each entry with its default, its pattern
-      // (the allowed range) and its documentation.
-      EXPECT_NE(r.out.find("End time"), std::string::npos);
-      EXPECT_NE(r.out.find("[Double 0"), std::string::npos);
+      EXPECT_NE(r.out.find("Time/End time = 1.0"), std::string::npos);
+      EXPECT_NE(r.out.find("allowed: [Double 0"), std::string::npos);
       EXPECT_NE(r.out.find("Simulated time at which the run stops [s]"),
                 std::string::npos);
-      // No entry without documentation: every "set X = Y" line of the Text
-      // output is followed by its documentation.
+      // Every entry: "Section/Name = default", then its allowed values,
+      // then a documentation line that is not empty.
       std::istringstream lines(r.out);
-      std::string        line, previous;
-      unsigned int       n_entries = 0, n_undocumented = 0;
-      std::vector<std::string> block;
+      std::string        line;
+      unsigned int       n_entries = 0;
+      std::vector<std::string> undocumented;
       while (std::getline(lines, line))
-        {
-          if (line.find("set ") != std::string::npos &&
-              line.find(" = ") != std::string::npos)
-            {
-              ++n_entries;
-              std::string next;
-              std::getline(lines, next); // (Possible values: ...)
-              if (next.find("(") == std::string::npos)
-                ++n_undocumented;
-              std::string doc;
-              std::getline(lines, doc);
-              if (doc.find_first_not_of(" ") == std::string::npos)
-                ++n_undocumented;
-            }
-        }
-      EXPECT_GT(n_entries, 5u);
-      EXPECT_EQ(n_undocumented, 0u);
+        if (!line.empty() && line[0] != ' ' && line.rfind("Parameters of", 0) != 0 &&
+            line.find(" = ") != std::string::npos)
+          {
+            ++n_entries;
+            std::string allowed, doc;
+            std::getline(lines, allowed);
+            std::getline(lines, doc);
+            if (allowed.find("    allowed: ") != 0 ||
+                doc.find_first_not_of(' ') == std::string::npos)
+              undocumented.push_back(line);
+          }
+      EXPECT_GT(n_entries, 20u);
+      EXPECT_TRUE(undocumented.empty())
+        << undocumented.size() << " undocumented, first: "
+        << (undocumented.empty() ? "" : undocumented.front());
     }
 }

@@ -1,27 +1,25 @@
 // Mould input: tables, material library, parameter parsing and errors,
 // gmsh meshes with named physical groups.
-#include <sphcast/common/input_error.h>
-#include <sphcast/fem/mould_solver.h>
+#include "mould_test_cases.h"
 
 #include <deal.II/base/parameter_handler.h>
-
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <numeric>
-
-#include "mould_test_cases.h"
+#include <sphcast/common/input_error.h>
+#include <sphcast/fem/mould_solver.h>
 
 using namespace sphcast::fem;
 using namespace sphcast::fem::testing;
 
 TEST(MouldInput, PiecewiseLinearTableAndIntegral)
 {
-  const PiecewiseLinear f = PiecewiseLinear::parse("0: 900, 1500: 1275", 273.15);
+  const PiecewiseLinear f =
+    PiecewiseLinear::parse("0: 900, 1500: 1275", 273.15);
   EXPECT_DOUBLE_EQ(f.value(273.15 + 750.), 1087.5);
-  EXPECT_DOUBLE_EQ(f.value(0.), 900.);      // held below the table
-  EXPECT_DOUBLE_EQ(f.value(5000.), 1275.);  // and above
+  EXPECT_DOUBLE_EQ(f.value(0.), 900.);     // held below the table
+  EXPECT_DOUBLE_EQ(f.value(5000.), 1275.); // and above
   EXPECT_DOUBLE_EQ(f.slope(500.), 0.25);
   // e(T) = 900 T + 0.125 T^2 (T in °C) inside the table
   const double T = 600.;
@@ -38,8 +36,12 @@ TEST(MouldInput, SilicaSandFollowsDesignLinearForms)
 {
   const auto sand = mould_material_library().at("silica_sand");
   EXPECT_DOUBLE_EQ(sand.density, 1600.);
-  EXPECT_NEAR(sand.conductivity.value(273.15 + 400.), 0.65 - 2.5e-4 * 400., 1e-14);
-  EXPECT_NEAR(sand.specific_heat.value(273.15 + 400.), 900. + 0.25 * 400., 1e-12);
+  EXPECT_NEAR(sand.conductivity.value(273.15 + 400.),
+              0.65 - 2.5e-4 * 400.,
+              1e-14);
+  EXPECT_NEAR(sand.specific_heat.value(273.15 + 400.),
+              900. + 0.25 * 400.,
+              1e-12);
 }
 
 
@@ -121,7 +123,9 @@ end
   EXPECT_DOUBLE_EQ(s.probes[1].second[1], 0.05);
   ASSERT_EQ(s.materials.size(), 1u);
   EXPECT_DOUBLE_EQ(s.materials[0].second.density, 7800.);
-  EXPECT_NEAR(s.materials[0].second.conductivity.value(273.15 + 310.), 26., 1e-12);
+  EXPECT_NEAR(s.materials[0].second.conductivity.value(273.15 + 310.),
+              26.,
+              1e-12);
   ASSERT_EQ(s.boundaries.size(), 1u);
   EXPECT_EQ(s.boundaries[0].names.size(), 3u);
   EXPECT_DOUBLE_EQ(s.boundaries[0].temperature.value(30.), 303.15);
@@ -135,13 +139,52 @@ end
 
 TEST(MouldInput, ErrorsNameTheParameter)
 {
-  EXPECT_NE(error_of("subsection Mould\nsubsection Materials\nset Assignment = mould: cheese\nend\nend\n").find("Mould/Materials/Assignment | case.prm: Mould/Materials/Assignment: unknown material 'cheese' (allowed: a356_liquid"), std::string::npos) << error_of("subsection Mould\nsubsection Materials\nset Assignment = mould: cheese\nend\nend\n");
-  EXPECT_NE(error_of("subsection Mould\nsubsection Boundary 2\nset Name = top\nset Heat transfer coefficient = 0: 10, 0: 20\nend\nend\n").find("Mould/Boundary 2/Heat transfer coefficient"), std::string::npos) << error_of("subsection Mould\nsubsection Boundary 2\nset Name = top\nset Heat transfer coefficient = 0: 10, 0: 20\nend\nend\n");
-  EXPECT_NE(error_of("subsection Mould\nset Probes = a: 0.1\nend\n").find("Mould/Probes"), std::string::npos) << error_of("subsection Mould\nset Probes = a: 0.1\nend\n");
-  EXPECT_NE(error_of("subsection Mould\nsubsection Boundary 1\nset Name = cavity\nset Type = convection\nend\nend\n").find("is a cavity boundary"), std::string::npos) << error_of("subsection Mould\nsubsection Boundary 1\nset Name = cavity\nset Type = convection\nend\nend\n");
-  EXPECT_NE(error_of("subsection Mould\nsubsection Mesh\nset Source = file\nend\nend\n").find("Mould/Mesh/File"), std::string::npos) << error_of("subsection Mould\nsubsection Mesh\nset Source = file\nend\nend\n");
-  EXPECT_NE(error_of("subsection Mould\nsubsection Boundary 1\nset Name = top\nset Type = radiation\nend\nend\n").find("Emissivity"), std::string::npos) << error_of("subsection Mould\nsubsection Boundary 1\nset Name = top\nset Type = radiation\nend\nend\n");
-  EXPECT_NE(error_of("subsection Mould\nsubsection Material 1\nset Name = foam\nset Density = 30\nend\nend\n").find("Mould/Material 1/Thermal conductivity"), std::string::npos) << error_of("subsection Mould\nsubsection Material 1\nset Name = foam\nset Density = 30\nend\nend\n");
+  EXPECT_NE(
+    error_of(
+      "subsection Mould\nsubsection Materials\nset Assignment = mould: cheese\nend\nend\n")
+      .find(
+        "Mould/Materials/Assignment | case.prm: Mould/Materials/Assignment: unknown material 'cheese' (allowed: a356_liquid"),
+    std::string::npos)
+    << error_of(
+         "subsection Mould\nsubsection Materials\nset Assignment = mould: cheese\nend\nend\n");
+  EXPECT_NE(
+    error_of(
+      "subsection Mould\nsubsection Boundary 2\nset Name = top\nset Heat transfer coefficient = 0: 10, 0: 20\nend\nend\n")
+      .find("Mould/Boundary 2/Heat transfer coefficient"),
+    std::string::npos)
+    << error_of(
+         "subsection Mould\nsubsection Boundary 2\nset Name = top\nset Heat transfer coefficient = 0: 10, 0: 20\nend\nend\n");
+  EXPECT_NE(error_of("subsection Mould\nset Probes = a: 0.1\nend\n")
+              .find("Mould/Probes"),
+            std::string::npos)
+    << error_of("subsection Mould\nset Probes = a: 0.1\nend\n");
+  EXPECT_NE(
+    error_of(
+      "subsection Mould\nsubsection Boundary 1\nset Name = cavity\nset Type = convection\nend\nend\n")
+      .find("is a cavity boundary"),
+    std::string::npos)
+    << error_of(
+         "subsection Mould\nsubsection Boundary 1\nset Name = cavity\nset Type = convection\nend\nend\n");
+  EXPECT_NE(
+    error_of("subsection Mould\nsubsection Mesh\nset Source = file\nend\nend\n")
+      .find("Mould/Mesh/File"),
+    std::string::npos)
+    << error_of(
+         "subsection Mould\nsubsection Mesh\nset Source = file\nend\nend\n");
+  EXPECT_NE(
+    error_of(
+      "subsection Mould\nsubsection Boundary 1\nset Name = top\nset Type = radiation\nend\nend\n")
+      .find("Emissivity"),
+    std::string::npos)
+    << error_of(
+         "subsection Mould\nsubsection Boundary 1\nset Name = top\nset Type = radiation\nend\nend\n");
+  EXPECT_NE(
+    error_of(
+      "subsection Mould\nsubsection Material 1\nset Name = foam\nset Density = 30\nend\nend\n")
+      .find("Mould/Material 1/Thermal conductivity"),
+    std::string::npos)
+    << error_of(
+         "subsection Mould\nsubsection Material 1\nset Name = foam\nset Density = 30\nend\nend\n");
 }
 
 
@@ -153,10 +196,14 @@ namespace
   {
     MouldSettings s = parse("set Dimension = " + std::to_string(dim) + R"(
 subsection Mould
-  set Probes = )" + (dim == 2 ? std::string("tc: 0.1, 0.03") : std::string("tc: 0.1, 0.03, 0.03")) + R"(
+  set Probes = )" +
+                            (dim == 2 ? std::string("tc: 0.1, 0.03") :
+                                        std::string("tc: 0.1, 0.03, 0.03")) +
+                            R"(
   subsection Mesh
     set Source = file
-    set File = meshes/mould_chill_)" + std::to_string(dim) + R"(d.msh
+    set File = meshes/mould_chill_)" +
+                            std::to_string(dim) + R"(d.msh
     set Scale = 0.001
   end
   subsection Materials
@@ -171,8 +218,9 @@ subsection Mould
   end
 end
 )");
-    s.input_file = std::string(SPHCAST_SOURCE_DIR) + "/input/mould_case.prm";
-    s.mesh_file  = std::string(SPHCAST_SOURCE_DIR) + "/input/meshes/mould_chill_" + std::to_string(dim) + "d.msh";
+    s.input_file    = std::string(SPHCAST_SOURCE_DIR) + "/input/mould_case.prm";
+    s.mesh_file     = std::string(SPHCAST_SOURCE_DIR) +
+                  "/input/meshes/mould_chill_" + std::to_string(dim) + "d.msh";
     return s;
   }
 
@@ -222,19 +270,19 @@ TEST(MouldInput, ReadsGmshMeshWithNamedGroups3d)
 
 TEST(MouldInput, MeshErrors)
 {
-  MouldSettings s = gmsh_case(2);
+  MouldSettings s      = gmsh_case(2);
   s.materials[1].first = "riser";
   std::string e        = mesh_error<2>(s);
   EXPECT_NE(e.find("has no material group 'riser'"), std::string::npos) << e;
   EXPECT_NE(e.find("mould_chill_2d.msh"), std::string::npos) << e;
 
-  s                       = gmsh_case(2);
-  s.boundaries[0].names   = {"outer", "feeder"};
-  e                       = mesh_error<2>(s);
+  s                     = gmsh_case(2);
+  s.boundaries[0].names = {"outer", "feeder"};
+  e                     = mesh_error<2>(s);
   EXPECT_NE(e.find("has no boundary group 'feeder'"), std::string::npos) << e;
   EXPECT_NE(e.find("Mould/Boundary 1/Name"), std::string::npos) << e;
 
-  s           = gmsh_case(2);
+  s = gmsh_case(2);
   s.materials.pop_back();
   e = mesh_error<2>(s);
   EXPECT_NE(e.find("without a material: chill"), std::string::npos) << e;
@@ -244,14 +292,15 @@ TEST(MouldInput, MeshErrors)
   e           = mesh_error<2>(s);
   EXPECT_NE(e.find("cannot open mesh file"), std::string::npos) << e;
 
-  const std::string bogus = std::string(SPHCAST_TEST_OUTPUT_DIR) + "/not_a_mesh.msh";
+  const std::string bogus =
+    std::string(SPHCAST_TEST_OUTPUT_DIR) + "/not_a_mesh.msh";
   std::filesystem::create_directories(SPHCAST_TEST_OUTPUT_DIR);
   std::ofstream(bogus) << "solid cube\nfacet normal 0 0 1\n";
   s.mesh_file = bogus;
   e           = mesh_error<2>(s);
   EXPECT_NE(e.find("is not a gmsh mesh"), std::string::npos) << e;
 
-  s = gmsh_case(2);
+  s                  = gmsh_case(2);
   s.probes[0].second = {{1., 1., 0.}};
   e                  = mesh_error<2>(s);
   EXPECT_NE(e.find("probe 'tc'"), std::string::npos) << e;

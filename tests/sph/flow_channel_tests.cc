@@ -1,11 +1,9 @@
 // Poiseuille and Couette start-up (Morris, Fox & Zhu 1997) against the
 // series solutions of DESIGN.md §3, periodic along the flow.
-#include <sphcast/sph/simulation.h>
-
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
+#include <gtest/gtest.h>
+#include <sphcast/sph/simulation.h>
 
 using namespace sphcast::sph;
 
@@ -21,7 +19,8 @@ namespace
     for (int k = 0; k < 200; ++k)
       {
         const int m = 2 * k + 1;
-        v -= 4 * F * L * L / (nu * pi * pi * pi * m * m * m) * std::sin(m * pi * y / L) *
+        v -= 4 * F * L * L / (nu * pi * pi * pi * m * m * m) *
+             std::sin(m * pi * y / L) *
              std::exp(-m * m * pi * pi * nu * t / (L * L));
       }
     return v;
@@ -44,9 +43,9 @@ namespace
     const double  dp = L / n;
     const double  Lx = (dim == 2 ? 10 : 8) * dp;
     SceneSettings s;
-    s.dimension         = dim;
-    s.particle_spacing  = dp;
-    s.materials[0]      = FluidMaterial{1000., 1000. * nu};
+    s.dimension        = dim;
+    s.particle_spacing = dp;
+    s.materials[0]     = FluidMaterial{1000., 1000. * nu};
     const Point3 lo{0, 0, 0}, hi{Lx, L, Lx};
     s.domain   = Box{lo, hi};
     s.periodic = {true, false, dim == 3};
@@ -57,7 +56,8 @@ namespace
     if (moving_lid)
       {
         s.gravity = {0, 0, 0};
-        s.pistons.push_back(Piston{Box{{0, L, 0}, {Lx, 1, Lx}}, {1, 0, 0}, {{0., V0}}});
+        s.pistons.push_back(
+          Piston{Box{{0, L, 0}, {Lx, 1, Lx}}, {1, 0, 0}, {{0., V0}}});
       }
     else
       {
@@ -86,7 +86,10 @@ namespace
 
   template <int dim, class Exact>
   void
-  check_start_up(Simulation<dim> &sim, Exact exact, const std::vector<double> &times, const double tol)
+  check_start_up(Simulation<dim>           &sim,
+                 Exact                      exact,
+                 const std::vector<double> &times,
+                 const double               tol)
   {
     for (const double t_check : times)
       {

@@ -1,14 +1,12 @@
 // Whole-scene checks of the flow solver: hydrostatic column, energy of a
 // closed tank, inflow/outflow mass ledger, leak count, geometry errors.
-#include <sphcast/common/input_error.h>
-#include <sphcast/sph/simulation.h>
-
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <gtest/gtest.h>
+#include <sphcast/common/input_error.h>
+#include <sphcast/sph/simulation.h>
 
 using namespace sphcast::sph;
 
@@ -53,8 +51,10 @@ TEST(FlowScene, HydrostaticColumn2D)
         ++cnt;
       }
   const double rms = std::sqrt(e2 / cnt);
-  std::printf("  hydrostatic: rms relative pressure error %.4f, max speed (t > 0.5 s) %.2e m/s\n",
-              rms, max_speed_late);
+  std::printf(
+    "  hydrostatic: rms relative pressure error %.4f, max speed (t > 0.5 s) %.2e m/s\n",
+    rms,
+    max_speed_late);
   EXPECT_LT(rms, 0.02);
   // sqrt(g H) ~ 1 m/s is the scale of a real disturbance.
   EXPECT_LT(max_speed_late, 5e-3);
@@ -73,18 +73,21 @@ TEST(FlowScene, ClosedTankEnergyNeverGrows)
   s.fluid_blocks.push_back({Box{{0, 0, 0}, {a, 2 * a, 0}}, 0, {}});
   Simulation<2> sim(s);
   const auto    d0 = sim.diagnostics();
-  const double  E0 = d0.kinetic_energy + d0.potential_energy + d0.elastic_energy;
-  double        max_growth = 0., max_ke = 0.;
+  const double E0 = d0.kinetic_energy + d0.potential_energy + d0.elastic_energy;
+  double       max_growth = 0., max_ke = 0.;
   while (sim.time() < 0.4)
     {
       sim.step();
       const auto d = sim.diagnostics();
-      max_growth   = std::max(max_growth,
-                            (d.kinetic_energy + d.potential_energy + d.elastic_energy - E0) / E0);
-      max_ke       = std::max(max_ke, d.kinetic_energy);
+      max_growth   = std::max(
+        max_growth,
+        (d.kinetic_energy + d.potential_energy + d.elastic_energy - E0) / E0);
+      max_ke = std::max(max_ke, d.kinetic_energy);
       ASSERT_EQ(d.n_leaked, 0u) << "t = " << sim.time();
     }
-  std::printf("  closed tank: max energy growth %.2e of E0, max KE/E0 %.3f\n", max_growth, max_ke / E0);
+  std::printf("  closed tank: max energy growth %.2e of E0, max KE/E0 %.3f\n",
+              max_growth,
+              max_ke / E0);
   // The flow must actually have moved for the test to mean anything.
   EXPECT_GT(max_ke / E0, 0.05);
   EXPECT_LT(max_growth, 1e-3);
@@ -110,25 +113,57 @@ TEST(FlowScene, InflowOutflowMassLedger)
   s.sound_speed = 20.;
   Simulation<2> sim(s);
   const double  m0 = sim.diagnostics().mass_inside;
+  // Closest pair in the inlet buffer, which moves rigidly: emitted layers
+  // must not land on existing ones (coincident particles feel no force from
+  // each other). (Fluid pairs may approach closer in the impact zone: the
+  // cubic spline's pairing at strong compression.)
+  double min_pair = 1e300;
   while (sim.time() < 0.1)
-    sim.step();
+    {
+      sim.step();
+      ASSERT_EQ(sim.diagnostics().n_leaked, 0u) << "t = " << sim.time();
+      if (sim.n_steps() % 10 == 0)
+        {
+          const auto &p = sim.particles();
+          for (std::size_t i = 0; i < p.n_particles(); ++i)
+            if (p.kind[i] == ParticleKind::inlet)
+              sim.cell_list().for_each_neighbour(
+                i,
+                p.position,
+                dp,
+                [&](std::size_t j, const Vec<2> &, double r) {
+                  if (p.kind[j] == ParticleKind::inlet)
+                    min_pair = std::min(min_pair, r);
+                });
+        }
+    }
   const auto d = sim.diagnostics();
-  EXPECT_NEAR(d.mass_injected, d.mass_inside + d.mass_removed, 1e-12 * d.mass_injected);
+  EXPECT_NEAR(d.mass_injected,
+              d.mass_inside + d.mass_removed,
+              1e-12 * d.mass_injected);
   EXPECT_GT(d.mass_removed, 0.);
   // Emitted so far: rho0 * width * speed * t, to within one layer.
   const double emitted = d.mass_injected - m0;
-  EXPECT_NEAR(emitted, 1000. * 0.01 * 1. * sim.time(), 1000. * 0.01 * 3 * dp);
-  // Known: the splash of this jet drives a few particles half a spacing
-  // into the floor (n_leaked = 9 at t = 0.1 s, see docs/verification.md);
-  // the leak count is reported, not asserted, here.
+  std::printf("  inflow: emitted %.5f kg/m (rho0 Q t = %.5f), closest inlet "
+              "pair %.3f dp, %zu leaks\n",
+              emitted,
+              1000. * 0.01 * 1. * sim.time(),
+              min_pair / dp,
+              d.n_leaked);
+  EXPECT_NEAR(emitted, 1000. * 0.01 * 1. * sim.time(), 1000. * 0.01 * dp);
+  // Before the fix of the inlet's first emission, n_layers - 1 layers were
+  // laid on top of existing ones; the coincident pairs were later driven
+  // into the floor (9 leaks at t = 0.1 s).
+  EXPECT_GT(min_pair, 0.9 * dp);
+  EXPECT_EQ(d.n_leaked, 0u);
   const auto names = sim.physics();
   EXPECT_NE(std::find(names.begin(), names.end(), "inflow"), names.end());
 }
 
 TEST(FlowScene, ThermalOnlySceneSkipsFlow)
 {
-  auto s         = column(10, 0.1, 0.05, 1e-3);
-  s.flow_enabled = false;
+  auto s          = column(10, 0.1, 0.05, 1e-3);
+  s.flow_enabled  = false;
   s.max_time_step = 1e-3;
   Simulation<2> sim(s);
   const auto    x0 = sim.particles().position;
@@ -144,7 +179,8 @@ TEST(FlowScene, ThermalOnlySceneSkipsFlow)
 TEST(FlowScene, GeometryInputErrors)
 {
   // Open polyline.
-  const std::string open_file = std::string(SPHCAST_TEST_OUTPUT_DIR) + "_open_polyline.txt";
+  const std::string open_file =
+    std::string(SPHCAST_TEST_OUTPUT_DIR) + "_open_polyline.txt";
   {
     std::ofstream f(open_file);
     f << "0 0\n0.1 0\n0.1 0.1\n0 0.1\n";
@@ -153,12 +189,12 @@ TEST(FlowScene, GeometryInputErrors)
   s.surfaces.push_back(SurfaceFile{open_file, 1., {}, true, true});
   EXPECT_THROW(Simulation<2> sim(s), sphcast::InputError);
   // Absurd particle count from a scale typo.
-  SceneSettings big = column(10, 0.1, 0.05, 1e-3);
+  SceneSettings big             = column(10, 0.1, 0.05, 1e-3);
   big.fluid_blocks[0].box.upper = {5000., 0.1, 0};
   big.containers[0].box.upper   = {5000., 0.12, 0};
   big.particle_spacing          = 1e-4;
   EXPECT_THROW(Simulation<2> sim(big), sphcast::InputError);
-  SceneSettings neg = column(10, 0.1, 0.05, 1e-3);
+  SceneSettings neg        = column(10, 0.1, 0.05, 1e-3);
   neg.materials[0].density = -1.;
   EXPECT_THROW(Simulation<2> sim(neg), sphcast::InputError);
 }

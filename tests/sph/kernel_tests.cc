@@ -1,12 +1,10 @@
 // Kernel normalisation, lattice partition of unity and antisymmetry for the
 // cubic spline (Monaghan 1992) and Wendland C2 (1995) kernels.
+#include <cmath>
+#include <gtest/gtest.h>
 #include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
 #include <sphcast/sph/kernel_wendland1995.h>
 #include <sphcast/sph/vec.h>
-
-#include <gtest/gtest.h>
-
-#include <cmath>
 
 using namespace sphcast::sph;
 
@@ -40,11 +38,11 @@ namespace
   // h = 1.3 dp: sum V W ~ 1 and sum V grad W ~ 0.
   template <int dim, class Kernel>
   void
-  lattice_sums(const Kernel &k,
-               const double  dp,
+  lattice_sums(const Kernel   &k,
+               const double    dp,
                const Vec<dim> &offset,
-               double        &unity,
-               Vec<dim>      &gradient)
+               double         &unity,
+               Vec<dim>       &gradient)
   {
     const int    m = static_cast<int>(std::ceil(k.support_radius() / dp)) + 1;
     const double V = std::pow(dp, dim);
@@ -95,7 +93,8 @@ TEST(Kernel, SupportAndContinuity)
   // The spline's pieces meet at r = h with equal value and slope.
   const double e = 1e-9;
   EXPECT_NEAR(c.value(0.01 - e), c.value(0.01 + e), 1e-3);
-  EXPECT_NEAR(c.gradient_factor(0.01 - e), c.gradient_factor(0.01 + e),
+  EXPECT_NEAR(c.gradient_factor(0.01 - e),
+              c.gradient_factor(0.01 + e),
               1e-5 * std::abs(c.gradient_factor(0.01)));
 }
 
@@ -110,9 +109,11 @@ TEST(Kernel, GradientFactorIsDerivative)
     {
       const double e = 1e-7;
       EXPECT_NEAR((c.value(r + e) - c.value(r - e)) / (2 * e) / r,
-                  c.gradient_factor(r), 1e-5 * std::abs(c.gradient_factor(0)));
+                  c.gradient_factor(r),
+                  1e-5 * std::abs(c.gradient_factor(0)));
       EXPECT_NEAR((w.value(r + e) - w.value(r - e)) / (2 * e) / r,
-                  w.gradient_factor(r), 1e-5 * std::abs(w.gradient_factor(0)));
+                  w.gradient_factor(r),
+                  1e-5 * std::abs(w.gradient_factor(0)));
       EXPECT_NEAR((c3.value(r + e) - c3.value(r - e)) / (2 * e) / r,
                   c3.gradient_factor(r),
                   1e-5 * std::abs(c3.gradient_factor(0)));
@@ -126,7 +127,7 @@ TEST(Kernel, GradientFactorIsDerivative)
 // discretisation error of the lattice (measured: ~1e-3 for the spline).
 TEST(Kernel, LatticePartitionOfUnity2D)
 {
-  const double dp = 0.001;
+  const double               dp = 0.001;
   const CubicSplineKernel<2> c(1.3 * dp);
   const WendlandC2Kernel<2>  w(1.3 * dp);
   for (const Vec<2> off : {Vec<2>{{0., 0.}}, Vec<2>{{0.3e-3, 0.11e-3}}})
@@ -149,7 +150,7 @@ TEST(Kernel, LatticePartitionOfUnity2D)
 
 TEST(Kernel, LatticePartitionOfUnity3D)
 {
-  const double dp = 0.001;
+  const double               dp = 0.001;
   const CubicSplineKernel<3> c(1.3 * dp);
   const WendlandC2Kernel<3>  w(1.3 * dp);
   double                     u;

@@ -1,13 +1,11 @@
 // The cell list must return exactly the brute-force neighbour set, also with
 // periodic directions and for query points outside the cloud.
-#include <sphcast/sph/neighbour_search.h>
-
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
+#include <gtest/gtest.h>
 #include <random>
 #include <set>
+#include <sphcast/sph/neighbour_search.h>
 #include <utility>
 
 using namespace sphcast::sph;
@@ -31,8 +29,8 @@ namespace
   void
   compare_with_brute_force(const std::array<bool, dim> &periodic)
   {
-    const double L = 1.0, radius = 0.073;
-    auto         x = random_points<dim>(dim == 3 ? 3000 : 2000, L, 42 + dim);
+    const double  L = 1.0, radius = 0.073;
+    auto          x = random_points<dim>(dim == 3 ? 3000 : 2000, L, 42 + dim);
     CellList<dim> cells;
     for (int d = 0; d < dim; ++d)
       if (periodic[d])
@@ -45,17 +43,17 @@ namespace
     for (std::size_t i = 0; i < x.size(); ++i)
       {
         std::set<std::size_t> found;
-        cells.for_each_neighbour(i, x, radius,
-                                 [&](std::size_t j, const Vec<dim> &r, double d) {
-                                   EXPECT_TRUE(found.insert(j).second);
-                                   EXPECT_LT(d, radius);
-                                   EXPECT_NEAR(norm(r), d, 1e-14);
-                                   Vec<dim> rr = x[i] - x[j];
-                                   for (int k = 0; k < dim; ++k)
-                                     if (periodic[k])
-                                       rr[k] -= 1.2 * L * std::round(rr[k] / (1.2 * L));
-                                   EXPECT_NEAR(norm(rr - r), 0., 1e-14);
-                                 });
+        cells.for_each_neighbour(
+          i, x, radius, [&](std::size_t j, const Vec<dim> &r, double d) {
+            EXPECT_TRUE(found.insert(j).second);
+            EXPECT_LT(d, radius);
+            EXPECT_NEAR(norm(r), d, 1e-14);
+            Vec<dim> rr = x[i] - x[j];
+            for (int k = 0; k < dim; ++k)
+              if (periodic[k])
+                rr[k] -= 1.2 * L * std::round(rr[k] / (1.2 * L));
+            EXPECT_NEAR(norm(rr - r), 0., 1e-14);
+          });
         std::set<std::size_t> brute;
         for (std::size_t j = 0; j < x.size(); ++j)
           {
@@ -100,16 +98,17 @@ TEST(CellList, EqualsBruteForcePeriodic3D)
 
 TEST(CellList, PointQueriesAndPermutation)
 {
-  auto          x = random_points<2>(500, 1., 7);
-  CellList<2>   cells;
-  const double  radius = 0.1;
+  auto         x = random_points<2>(500, 1., 7);
+  CellList<2>  cells;
+  const double radius = 0.1;
   cells.build(x, radius);
   // Points outside the cloud.
-  for (const Vec<2> p : {Vec<2>{{-0.25, 0.5}}, Vec<2>{{5., 5.}}, Vec<2>{{1.05, -0.25}}})
+  for (const Vec<2> p :
+       {Vec<2>{{-0.25, 0.5}}, Vec<2>{{5., 5.}}, Vec<2>{{1.05, -0.25}}})
     {
       std::size_t n_found = 0, n_brute = 0;
-      cells.for_each_point_near(p, x, radius,
-                                [&](std::size_t, const Vec<2> &, double) { ++n_found; });
+      cells.for_each_point_near(
+        p, x, radius, [&](std::size_t, const Vec<2> &, double) { ++n_found; });
       for (const auto &q : x)
         n_brute += norm(p - q) < radius;
       EXPECT_EQ(n_found, n_brute);

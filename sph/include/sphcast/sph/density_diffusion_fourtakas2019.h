@@ -1,9 +1,8 @@
 #ifndef sphcast_sph_density_diffusion_fourtakas2019_h
 #define sphcast_sph_density_diffusion_fourtakas2019_h
 
-#include <sphcast/sph/vec.h>
-
 #include <cmath>
+#include <sphcast/sph/vec.h>
 
 namespace sphcast
 {

@@ -36,12 +36,12 @@ namespace sphcast
 
       /// Contribution of j to drho_i/dt [kg/(m^3 s)].
       double
-      rate(const double    rho_i,
-           const double    rho_j,
+      rate(const double rho_i,
+           const double rho_j,
            const Vec<dim> &,
-           const double    r2,
-           const double    V_j,
-           const double    F) const
+           const double r2,
+           const double V_j,
+           const double F) const
       {
         // r_ji·grad_i W_ij = -r2 F
         return -coefficient_ * (rho_j - rho_i) * r2 * F / (r2 + eta2_) * V_j;

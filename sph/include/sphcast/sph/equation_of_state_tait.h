@@ -21,7 +21,9 @@ namespace sphcast
        * @param c0    artificial sound speed [m/s]
        * @param gamma exponent [-] (7 for water and liquid metal)
        */
-      TaitEquationOfState(const double rho0, const double c0, const double gamma)
+      TaitEquationOfState(const double rho0,
+                          const double c0,
+                          const double gamma)
         : rho0_(rho0)
         , gamma_(gamma)
         , B_(c0 * c0 * rho0 / gamma)

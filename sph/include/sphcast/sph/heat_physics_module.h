@@ -78,6 +78,11 @@ namespace sphcast
 
       void
       cache_energy(const Particles<dim> &particles);
+
+      /// Particles::viscosity of the moving melt from
+      /// ThermalSolver::viscosity() [Pa s]; no-op without the array.
+      void
+      update_viscosity(Particles<dim> &particles) const;
     };
   } // namespace sph
 } // namespace sphcast

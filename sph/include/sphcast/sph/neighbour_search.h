@@ -1,14 +1,13 @@
 #ifndef sphcast_sph_neighbour_search_h
 #define sphcast_sph_neighbour_search_h
 
-#include <sphcast/sph/vec.h>
-
 #include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <sphcast/sph/vec.h>
 #include <vector>
 
 namespace sphcast

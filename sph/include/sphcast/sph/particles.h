@@ -1,9 +1,8 @@
 #ifndef sphcast_sph_particles_h
 #define sphcast_sph_particles_h
 
-#include <sphcast/sph/vec.h>
-
 #include <cstdint>
+#include <sphcast/sph/vec.h>
 #include <vector>
 
 namespace sphcast
@@ -66,6 +65,14 @@ namespace sphcast
       std::vector<double> temperature;
       /// Solid fraction [-]; empty without solidification.
       std::vector<double> solid_fraction;
+      /**
+       * Dynamic viscosity of each particle [Pa s]; empty without
+       * solidification. When present, the viscous term and the viscous step
+       * limit use it instead of the material's constant mu, so a mushy
+       * particle (mu raised by the solid fraction) flows more slowly. The
+       * heat module refreshes it every step (ThermalSolver::viscosity()).
+       */
+      std::vector<double> viscosity;
 
       /// Number of particles of every kind.
       std::size_t
@@ -107,8 +114,16 @@ namespace sphcast
             temperature.push_back(T);
           }
         if (solidification_enabled)
-          solid_fraction.push_back(0.);
+          {
+            solid_fraction.push_back(0.);
+            // The liquid value until the heat module sets the mushy one.
+            viscosity.push_back(viscosity_of_new_particles);
+          }
       }
+
+      /// Viscosity given to particles added while solidification is on
+      /// [Pa s]; Simulation sets the material's liquid value.
+      double viscosity_of_new_particles = 0.;
 
       /**
        * Renumber every array: new index k takes the particle that had index
@@ -132,12 +147,8 @@ namespace sphcast
         permute(enthalpy_rate, old_index_of_new);
         permute(temperature, old_index_of_new);
         permute(solid_fraction, old_index_of_new);
-        permute(smoothing_length, old_index_of_new);
+        permute(viscosity, old_index_of_new);
       }
-
-      /// Per-particle smoothing length [m]; empty unless the scene uses a
-      /// variable h (seed eq. 20).
-      std::vector<double> smoothing_length;
 
       /// Bytes held by the arrays.
       std::size_t
@@ -145,10 +156,9 @@ namespace sphcast
       {
         return position.capacity() * sizeof(Vec<dim>) * 3 +
                (density.capacity() + density_rate.capacity() +
-                pressure.capacity() + mass.capacity() +
-                enthalpy.capacity() + enthalpy_rate.capacity() +
-                temperature.capacity() + solid_fraction.capacity() +
-                smoothing_length.capacity()) *
+                pressure.capacity() + mass.capacity() + enthalpy.capacity() +
+                enthalpy_rate.capacity() + temperature.capacity() +
+                solid_fraction.capacity() + viscosity.capacity()) *
                  sizeof(double) +
                kind.capacity() + material.capacity() +
                id.capacity() * sizeof(std::uint64_t);

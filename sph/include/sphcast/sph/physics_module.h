@@ -1,12 +1,11 @@
 #ifndef sphcast_sph_physics_module_h
 #define sphcast_sph_physics_module_h
 
-#include <sphcast/sph/neighbour_search.h>
-#include <sphcast/sph/particles.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <sphcast/sph/neighbour_search.h>
+#include <sphcast/sph/particles.h>
 #include <string>
 #include <vector>
 

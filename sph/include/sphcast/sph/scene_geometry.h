@@ -1,10 +1,9 @@
 #ifndef sphcast_sph_scene_geometry_h
 #define sphcast_sph_scene_geometry_h
 
+#include <memory>
 #include <sphcast/sph/scene_settings.h>
 #include <sphcast/sph/vec.h>
-
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -71,7 +70,7 @@ namespace sphcast
       }
 
     private:
-      const SceneSettings                            &settings_;
+      const SceneSettings                           &settings_;
       std::vector<std::unique_ptr<SurfaceMesh<dim>>> surfaces_;
       Vec<dim>                                       lower_, upper_, origin_;
       double                                         accuracy_;

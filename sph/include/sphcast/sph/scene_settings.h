@@ -177,7 +177,7 @@ namespace sphcast
 
       // ---- geometry
       /// Particle spacing dp [m].
-      double particle_spacing = 0.001;
+      double                   particle_spacing = 0.001;
       std::vector<FluidBlock>  fluid_blocks;
       std::vector<Container>   containers;
       std::vector<Box>         solid_boxes;
@@ -197,17 +197,17 @@ namespace sphcast
 
       // ---- flow
       /// Solve continuity and momentum; false: particles rest (thermal only).
-      bool           flow_enabled = true;
-      KernelType     kernel       = KernelType::cubic_spline;
+      bool       flow_enabled = true;
+      KernelType kernel       = KernelType::cubic_spline;
       /// Smoothing length over particle spacing h/dp [-].
       double         h_over_dp = 1.3;
       ViscosityModel viscosity = ViscosityModel::cleary1998;
       /// Cleary factor xi [-]; <= 0: the effective value measured with
       /// Poiseuille start-up at h = 1.3 dp, 4.6 (2D) and 5.6 (3D); the
       /// Taylor-consistent d + 2 leaves the flow 13-16 % too fast.
-      double           cleary_xi = 0.;
-      BoundaryModel    boundary  = BoundaryModel::adami2012;
-      SlipCondition    slip      = SlipCondition::no_slip;
+      double           cleary_xi         = 0.;
+      BoundaryModel    boundary          = BoundaryModel::adami2012;
+      SlipCondition    slip              = SlipCondition::no_slip;
       DensityDiffusion density_diffusion = DensityDiffusion::fourtakas2019;
       /// delta-SPH coefficient delta [-].
       double delta = 0.1;
@@ -228,8 +228,6 @@ namespace sphcast
       /// Shepard density re-initialisation (seed eq. 19) every this many
       /// steps; 0: never.
       unsigned int shepard_interval = 0;
-      /// Variable smoothing length h = h0 (rho0/rho)^(1/d) (seed eq. 20).
-      bool variable_h = false;
       /// Renumber particles by cell every this many steps; 0: never.
       unsigned int reorder_interval = 25;
       /// Leak check every this many steps (diagnostic only).

@@ -1,13 +1,12 @@
 #ifndef sphcast_sph_simulation_h
 #define sphcast_sph_simulation_h
 
+#include <cstddef>
+#include <memory>
 #include <sphcast/sph/neighbour_search.h>
 #include <sphcast/sph/particles.h>
 #include <sphcast/sph/physics_module.h>
 #include <sphcast/sph/scene_settings.h>
-
-#include <cstddef>
-#include <memory>
 #include <string>
 #include <vector>
 

@@ -1,9 +1,8 @@
 #ifndef sphcast_sph_surface_mesh_h
 #define sphcast_sph_surface_mesh_h
 
-#include <sphcast/sph/vec.h>
-
 #include <array>
+#include <sphcast/sph/vec.h>
 #include <string>
 #include <vector>
 

@@ -1,9 +1,8 @@
 #ifndef sphcast_sph_time_table_h
 #define sphcast_sph_time_table_h
 
-#include <sphcast/sph/scene_settings.h>
-
 #include <algorithm>
+#include <sphcast/sph/scene_settings.h>
 
 namespace sphcast
 {
@@ -23,12 +22,14 @@ namespace sphcast
         return table.front().second;
       if (t >= table.back().first)
         return table.back().second;
-      const auto hi = std::upper_bound(
-        table.begin(), table.end(), t, [](const double a, const auto &e) {
-          return a < e.first;
-        });
-      const auto lo = hi - 1;
-      const double s = (t - lo->first) / (hi->first - lo->first);
+      const auto   hi = std::upper_bound(table.begin(),
+                                       table.end(),
+                                       t,
+                                       [](const double a, const auto &e) {
+                                         return a < e.first;
+                                       });
+      const auto   lo = hi - 1;
+      const double s  = (t - lo->first) / (hi->first - lo->first);
       return lo->second + s * (hi->second - lo->second);
     }
 
@@ -40,10 +41,12 @@ namespace sphcast
       if (table.size() < 2 || t < table.front().first ||
           t >= table.back().first)
         return 0.;
-      const auto hi = std::upper_bound(
-        table.begin(), table.end(), t, [](const double a, const auto &e) {
-          return a < e.first;
-        });
+      const auto hi = std::upper_bound(table.begin(),
+                                       table.end(),
+                                       t,
+                                       [](const double a, const auto &e) {
+                                         return a < e.first;
+                                       });
       const auto lo = hi - 1;
       return (hi->second - lo->second) / (hi->first - lo->first);
     }

@@ -1,0 +1,61 @@
+#ifndef sphcast_fem_mould_material_h
+#define sphcast_fem_mould_material_h
+
+#include <map>
+#include <sphcast/fem/piecewise_linear.h>
+#include <string>
+
+namespace sphcast
+{
+  namespace fem
+  {
+    /// Reference temperature of the stored energy: 0 °C [K].
+    constexpr double energy_reference_temperature = 273.15;
+
+    /**
+     * Thermal properties of one mould material: constant density and
+     * temperature-dependent conductivity and specific heat, each a
+     * piecewise-linear table in T [K].
+     */
+    struct MouldMaterial
+    {
+      /// Library or user name.
+      std::string name;
+      /// Density [kg/m^3].
+      double density = 0.;
+      /// Thermal conductivity k(T) [W/(m K)], T in K.
+      PiecewiseLinear conductivity;
+      /// Specific heat capacity c_p(T) [J/(kg K)], T in K.
+      PiecewiseLinear specific_heat;
+
+      /**
+       * Specific energy e(T) = integral of c_p from 0 °C to @p T [J/kg];
+       * exact for the piecewise-linear c_p, so that the stored energy the
+       * solver reports and the one it conserves are the same quantity.
+       */
+      double
+      specific_energy(const double T) const
+      {
+        return specific_heat.integral(energy_reference_temperature, T);
+      }
+
+      /// Whether k and c_p are constant (the heat equation is then linear).
+      bool
+      is_linear() const
+      {
+        return conductivity.is_constant() && specific_heat.is_constant();
+      }
+    };
+
+    /**
+     * The built-in material library, by name: silica_sand (DESIGN.md §4
+     * linear forms k = 0.65 - 2.5e-4 T[°C], c_p = 900 + 0.25 T[°C], tabulated
+     * on 0..1500 °C), h13_steel, copper, a356_solid, a356_liquid and water
+     * (DESIGN.md §4 values). A case may override any of them.
+     */
+    std::map<std::string, MouldMaterial>
+    mould_material_library();
+  } // namespace fem
+} // namespace sphcast
+
+#endif

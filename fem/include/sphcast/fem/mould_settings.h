@@ -1,0 +1,220 @@
+#ifndef sphcast_fem_mould_settings_h
+#define sphcast_fem_mould_settings_h
+
+#include <array>
+#include <sphcast/fem/mould_material.h>
+#include <sphcast/fem/piecewise_linear.h>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace sphcast
+{
+  namespace fem
+  {
+    /// What a boundary condition prescribes.
+    enum class BoundaryType
+    {
+      /// No heat flow.
+      adiabatic,
+      /// Prescribed temperature T(t).
+      temperature,
+      /// Prescribed heat flux q(t) into the mould [W/m^2].
+      heat_flux,
+      /// q = h(t) (T_inf(t) - T) + eps sigma (T_inf^4 - T^4).
+      convection,
+      /// q = eps sigma (T_inf^4 - T^4).
+      radiation,
+      /// Convection to the coolant of a channel: h(t), T_coolant(t).
+      cooling_channel,
+      /// Melt in contact through an interfacial heat-transfer coefficient:
+      /// q = h(t) (T_melt(t) - T).
+      melt_contact
+    };
+
+    /// The input name of @p type (`convection`, `cooling channel`, ...).
+    std::string
+    boundary_type_name(const BoundaryType type);
+
+    /**
+     * One boundary condition, applied to every boundary named in @p names.
+     */
+    struct MouldBoundary
+    {
+      /// Where it came from in the input, e.g. `Mould/Boundary 2`.
+      std::string parameter_path;
+      /// Boundary names (gmsh physical names or generated names).
+      std::vector<std::string> names;
+      /// The kind of condition.
+      BoundaryType type = BoundaryType::adiabatic;
+      /// Prescribed, ambient, coolant or melt temperature T(t) [K].
+      PiecewiseLinear temperature = PiecewiseLinear(293.15);
+      /// Heat flux into the mould q(t) [W/m^2].
+      PiecewiseLinear heat_flux = PiecewiseLinear(0.);
+      /// Heat-transfer coefficient h(t) [W/(m^2 K)].
+      PiecewiseLinear heat_transfer_coefficient = PiecewiseLinear(0.);
+      /// Emissivity for radiation (also added to convection when > 0) [-].
+      double emissivity = 0.;
+    };
+
+    /// Time integration of the semi-discrete heat equation.
+    enum class TimeScheme
+    {
+      /// One-step theta scheme with a Newton/Picard loop per step.
+      theta,
+      /// SUNDIALS ARKODE, adaptive diagonally implicit Runge-Kutta.
+      arkode
+    };
+
+    /**
+     * One phase of a die-casting cycle: for @p duration the cavity surface
+     * exchanges heat with @p temperature through @p heat_transfer_coefficient
+     * (melt contact, solidification, spray, open or closed die).
+     */
+    struct CyclePhase
+    {
+      /// Name (for logs).
+      std::string name;
+      /// Duration [s].
+      double duration = 0.;
+      /// Heat-transfer coefficient on the cavity [W/(m^2 K)].
+      double heat_transfer_coefficient = 0.;
+      /// Temperature the cavity surface sees [K].
+      double temperature = 293.15;
+    };
+
+    /**
+     * Everything parsed from `subsection Mould`: mesh, materials, boundaries,
+     * time scheme, linear solver, probes, refinement and (stand-alone) the
+     * cavity melt history and die cycling. SI units, temperatures in K.
+     */
+    struct MouldSettings
+    {
+      /// The input file (for error messages and relative mesh paths).
+      std::string input_file;
+      /// Space dimension, 2 or 3 (set by the caller from `Dimension`).
+      int dim = 2;
+
+      // --- mesh ---
+      /// `file` (gmsh .msh) or `block` (generated block with a box cavity).
+      std::string mesh_source = "block";
+      /// The .msh file, resolved against the input file's folder.
+      std::string mesh_file;
+      /// Factor from mesh units to metres.
+      double mesh_scale = 1.;
+      /// Generated block: extent [m] per direction.
+      std::array<double, 3> block_size = {{0.2, 0.1, 0.1}};
+      /// Generated block: cells per direction.
+      std::array<unsigned int, 3> block_cells = {{20, 10, 10}};
+      /// Generated block: the cavity, lower and upper corner [m]; empty
+      /// (lower == upper) means no cavity.
+      std::array<double, 3> cavity_lower = {{0., 0., 0.}};
+      std::array<double, 3> cavity_upper = {{0., 0., 0.}};
+      /// Generated block: named boxes of another material (name, lower
+      /// corner, upper corner [m]); cells whose centre lies inside get it.
+      std::vector<std::pair<std::string, std::array<std::array<double, 3>, 2>>>
+        material_boxes;
+      /// Uniform refinements after reading or generating.
+      unsigned int global_refinements = 0;
+
+      // --- materials ---
+      /// Mesh material name -> material.
+      std::vector<std::pair<std::string, MouldMaterial>> materials;
+
+      // --- boundaries ---
+      /// Boundary conditions; boundaries nobody names are adiabatic.
+      std::vector<MouldBoundary> boundaries;
+      /// Names of the boundaries that touch the melt (coupling interface).
+      std::vector<std::string> cavity_boundaries = {"cavity"};
+      /// Stand-alone mode: the cavity condition (melt temperature history
+      /// through the interfacial heat-transfer coefficient); type is
+      /// melt_contact, or adiabatic when there is no cavity condition.
+      MouldBoundary cavity_condition;
+
+      // --- initial state ---
+      /// Initial mould temperature [K].
+      double initial_temperature = 293.15;
+
+      // --- discretisation and solvers ---
+      /// Polynomial degree of the Lagrange elements (1 or 2).
+      unsigned int fe_degree = 1;
+      /// Time scheme.
+      TimeScheme time_scheme = TimeScheme::theta;
+      /// Theta: 1 backward Euler, 0.5 Crank-Nicolson.
+      double theta = 1.;
+      /// Newton/Picard stop: largest temperature update [K].
+      double nonlinear_tolerance = 1e-6;
+      /// Newton/Picard iteration limit per step.
+      unsigned int max_nonlinear_iterations = 30;
+      /// ARKODE relative tolerance [-].
+      double arkode_relative_tolerance = 1e-6;
+      /// ARKODE absolute tolerance [K].
+      double arkode_absolute_tolerance = 1e-4;
+      /// ARKODE maximum order of the implicit Runge-Kutta tables.
+      unsigned int arkode_maximum_order = 5;
+      /// CG stop: residual relative to the right-hand side.
+      double linear_tolerance = 1e-10;
+      /// BoomerAMG strong threshold (0.25 in 2D, 0.5-0.6 in 3D is usual).
+      double amg_strong_threshold = 0.5;
+
+      // --- adaptive refinement (Kelly estimator) ---
+      /// Refine adaptively during the run.
+      bool adaptive_refinement = false;
+      /// Steps between refinements.
+      unsigned int refinement_interval = 10;
+      /// Cell-count cap.
+      unsigned int max_cells = 100000;
+      /// Fraction of cells refined / coarsened each time.
+      double refine_fraction  = 0.3;
+      double coarsen_fraction = 0.03;
+      /// Deepest refinement level above the initial mesh.
+      unsigned int max_refinement_level = 2;
+
+      // --- probes ---
+      /// Thermocouples: name and position [m] (unused coordinates 0).
+      std::vector<std::pair<std::string, std::array<double, 3>>> probes;
+
+      // --- die cycling (stand-alone) ---
+      /// Number of cycles; 0 switches cycling off.
+      unsigned int n_cycles = 0;
+      /// The phases of one cycle, in order.
+      std::vector<CyclePhase> cycle_phases;
+
+      /// Whether the mould fields are written (VTU) at the output interval.
+      bool write_fields = true;
+
+      /// Length of one die cycle [s] (sum of the phase durations).
+      double
+      cycle_period() const;
+    };
+
+    /**
+     * Declare `subsection Mould` and its subsections. @p standalone adds the
+     * stand-alone cavity melt-temperature history and IHTC (`Mould/Cavity`)
+     * and die cycling (`Mould/Die cycling`).
+     */
+    void
+    declare_mould_parameters(dealii::ParameterHandler &prm,
+                             const bool                standalone);
+
+    /**
+     * Read `subsection Mould` (@p prm positioned at top level) and validate
+     * it; temperatures are converted from °C to K. Throws
+     * sphcast::InputError(file, "Mould/...", message, allowed). Mesh-related
+     * checks (named groups present) happen when MouldSolver reads the mesh.
+     * The dimension comes from the top-level `Dimension` entry where it is
+     * declared (2 otherwise).
+     */
+    MouldSettings
+    parse_mould_parameters(dealii::ParameterHandler &prm,
+                           const std::string        &file,
+                           const bool                standalone);
+  } // namespace fem
+} // namespace sphcast
+
+#endif
