@@ -18,6 +18,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -56,10 +57,12 @@ namespace sphcast
 
         simulation = std::make_unique<sph::Simulation<2>>(scene);
         heat_module = std::make_shared<sph::HeatPhysicsModule<2>>(heat);
+        // The solver exists once the module is added; the coupling is then
+        // the only path between melt and mould.
+        simulation->add_module(heat_module);
         heat_module->solver().set_wall_type(cs.mould_material,
                                             sph::ThermalWallType::adiabatic,
                                             0.);
-        simulation->add_module(heat_module);
         // The coupling is serial in MPI: every rank runs the whole case.
         mould = std::make_unique<fem::MouldSolver<2>>(ms, MPI_COMM_SELF);
         coupler = std::make_unique<coupling::MeltMouldCoupling<2>>(
@@ -130,7 +133,8 @@ namespace sphcast
                 const unsigned int sub_steps,
                 const double       end_time)
     {
-      const double W = 4 * dp;
+      // The cell list needs a period of at least three support radii.
+      const double W = 8 * dp;
       const double D = mould_depth;
       std::ostringstream t;
       t << "set Dimension = 2\nset Case name = " << name << "\n"
@@ -204,7 +208,16 @@ namespace sphcast
         return s / (3. * n);
       };
 
-      const double area       = scene.interface_area();
+      const double area = scene.interface_area();
+      // The wall particles sample the mould at depths of dp/2 to 5 dp/2, so
+      // the flux is only as good as the mould's thermal boundary layer
+      // sqrt(alpha t) is resolved by them: compare once it spans 2 dp (and
+      // after the first fifth of the run). Before that the SPH flux runs
+      // ahead of the exact 1/sqrt(t) (docs/verification.md).
+      const double alpha_mould =
+        mould_body.k / (mould_body.rho * mould_body.c);
+      const double compare_from =
+        std::max(0.2 * end_time, 4. * dp * dp / alpha_mould);
       double       worst_flux = 0., worst_flux_time = 0.;
       double       flux_value = 0., flux_reference = 0.;
       while (scene.coupler->time() < end_time)
@@ -214,7 +227,7 @@ namespace sphcast
           const double t1 = scene.coupler->time();
           // The flux is compared once the start-up transient of the
           // discretisation (a few coupling steps) is over.
-          if (t0 >= 0.2 * end_time)
+          if (t0 >= compare_from)
             {
               const double q    = scene.coupler->last_interface_heat_rate() / area;
               const double qref = exact_mean_flux(t0, t1);
@@ -243,7 +256,8 @@ namespace sphcast
                                     0.01));
       rows.push_back(measured_check(
         name,
-        "interface heat flux [W/m^2], worst step after 0.2 t_end (t = " +
+        "interface heat flux [W/m^2], worst step from t = " +
+          num(std::round(compare_from * 1000) / 1000) + " s (at " +
           num(std::round(worst_flux_time * 1000) / 1000) + " s)",
         flux_value,
         flux_reference,

@@ -25,23 +25,23 @@ namespace sphcast
     void
     EnergyLedger::start(const double melt_energy, const double mould_energy)
     {
-      melt_start = melt_now = melt_energy;
-      mould_start = mould_now = mould_energy;
+      melt_start       = melt_energy;
+      mould_start      = mould_energy;
+      melt_total       = 0.;
+      mould_total      = 0.;
       total_outer_loss        = 0.;
       max_step_error          = 0.;
       steps                   = 0;
     }
 
     double
-    EnergyLedger::record(const double melt_energy,
-                         const double mould_energy,
+    EnergyLedger::record(const double melt_change,
+                         const double mould_change,
                          const double outer_heat_loss)
     {
-      const double e = imbalance(melt_energy - melt_now,
-                                 mould_energy - mould_now,
-                                 outer_heat_loss);
-      melt_now  = melt_energy;
-      mould_now = mould_energy;
+      const double e = imbalance(melt_change, mould_change, outer_heat_loss);
+      melt_total += melt_change;
+      mould_total += mould_change;
       total_outer_loss += outer_heat_loss;
       max_step_error = std::max(max_step_error, std::isfinite(e) ? e : INFINITY);
       ++steps;
@@ -51,9 +51,7 @@ namespace sphcast
     double
     EnergyLedger::run_relative_error() const
     {
-      return imbalance(melt_now - melt_start,
-                       mould_now - mould_start,
-                       total_outer_loss);
+      return imbalance(melt_total, mould_total, total_outer_loss);
     }
   } // namespace coupling
 } // namespace sphcast

@@ -156,15 +156,56 @@ namespace sphcast
     double
     MeltMouldCoupling<dim>::step()
     {
-      const double t0              = sim.time();
-      const double mould_inflow_0  = mould.boundary_heat_inflow();
+      const double t0             = sim.time();
+      const double mould_inflow_0 = mould.boundary_heat_inflow();
+      const double mould_energy_0 = mould.stored_energy();
+      const sph::ThermalEnergyLedger l0 = thermal->solver().ledger();
       send_mould_state(mould.sample_temperatures(),
                        mould.sample_conductivities());
       exchange_module->reset_accumulated_heat();
 
+      // The melt's energy change is summed particle by particle
+      // (m H_after - m H_before): the difference of the two totals would
+      // lose the digits the ledger checks.
+      const sph::Particles<dim> &p = sim.particles();
+      auto evolves = [&](const std::size_t i) {
+        return thermal->solver().role(p, i) == sph::ThermalRole::active;
+      };
+      energy_before.assign(p.next_id, 0.);
+      present_before.assign(p.next_id, 0);
+      for (std::size_t i = 0; i < p.n_particles(); ++i)
+        if (evolves(i))
+          {
+            energy_before[p.id[i]]  = p.mass[i] * p.enthalpy[i];
+            present_before[p.id[i]] = 1;
+          }
+
       for (unsigned int k = 0; k < settings.sph_steps_per_coupling_step; ++k)
         sim.step();
       const double dt = sim.time() - t0;
+
+      double melt_change = 0.;
+      for (std::size_t i = 0; i < p.n_particles(); ++i)
+        if (evolves(i))
+          {
+            const std::uint64_t id = p.id[i];
+            const double        e  = p.mass[i] * p.enthalpy[i];
+            if (id < present_before.size() && present_before[id] == 1)
+              {
+                melt_change += e - energy_before[id];
+                present_before[id] = 2;
+              }
+            else
+              melt_change += e;
+          }
+      for (std::size_t id = 0; id < present_before.size(); ++id)
+        if (present_before[id] == 1)
+          melt_change -= energy_before[id];
+      const sph::ThermalEnergyLedger &l1 = thermal->solver().ledger();
+      // Poured-in enthalpy is not heat from the mould; heat to thermal walls
+      // that are not the mould left the system.
+      melt_change -= l1.net_inflow - l0.net_inflow;
+      const double to_other_walls = l1.heat_to_walls - l0.heat_to_walls;
 
       const std::vector<double> q = collect_interface_heat();
       double                    Q = 0.;
@@ -179,7 +220,9 @@ namespace sphcast
       // surface, cooling channels) this step.
       const double outer_loss =
         -((mould.boundary_heat_inflow() - mould_inflow_0) - Q);
-      energy.record(melt_energy(), mould.stored_energy(), outer_loss);
+      energy.record(melt_change,
+                    mould.stored_energy() - mould_energy_0,
+                    outer_loss + to_other_walls);
       return dt;
     }
 

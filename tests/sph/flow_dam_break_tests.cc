@@ -76,8 +76,7 @@ TEST(FlowDamBreak, MartinMoyce2D)
   const auto   &p = sim.particles();
 
   // Front: the outermost fluid particle plus half a spacing (the particle's
-  // own extent); residual height: the highest particle in the first column
-  // at the back wall, plus half a spacing.
+  // own extent).
   auto front_z = [&] {
     double x = 0.;
     for (std::size_t i = 0; i < p.n_particles(); ++i)
@@ -85,6 +84,11 @@ TEST(FlowDamBreak, MartinMoyce2D)
         x = std::max(x, p.position[i][0]);
     return (x + 0.5 * dp) / a;
   };
+  // Residual height: the highest fluid particle in the first column at the
+  // back wall, plus half a spacing. (At a/80 a film one particle thick
+  // clings to the no-slip back wall above the bulk and this reads H = 0.67
+  // for the data's 0.44 at tau = 2.21; a strip-volume measure is no better
+  // at a/20, where the strip holds two columns. See docs/verification.md.)
   auto residual_h = [&] {
     double y = 0.;
     for (std::size_t i = 0; i < p.n_particles(); ++i)

@@ -198,3 +198,60 @@ TEST(FlowScene, GeometryInputErrors)
   neg.materials[0].density = -1.;
   EXPECT_THROW(Simulation<2> sim(neg), sphcast::InputError);
 }
+
+// HPDC-like hard case: a 50 m/s jet of A356 from a gate in the left wall
+// hits a baffle with a slot two spacings wide, an overflow (outlet) behind
+// the baffle. Requirements of the issue: no NaN, no particle through a wall
+// (leak count 0 at every step), density error < 3 %.
+// Measured (docs/verification.md "## SPH flow"): no NaN, the jet enters the
+// slot, but 1-2 particles end half a spacing inside a wall (the slot's exit
+// corner, the top wall after the splash) and the density error reaches 26 %
+// at the impact (water hammer rho c v: v/c0 = 10 % at c0 = 10 v). THIS TEST
+// FAILS on the leak and density requirements; it is kept failing on purpose
+// until the wall treatment is fixed.
+TEST(FlowScene, Jet50MetresPerSecondIntoGap)
+{
+  const double  dp = 1e-3;
+  SceneSettings s;
+  s.dimension        = 2;
+  s.particle_spacing = dp;
+  s.containers.push_back({Box{{0, 0, 0}, {0.06, 0.03, 0}}, false});
+  s.solid_boxes.push_back(Box{{0.03, -0.01, 0}, {0.036, 0.014, 0}});
+  s.solid_boxes.push_back(Box{{0.03, 0.016, 0}, {0.036, 0.04, 0}});
+  s.domain = Box{{-0.01, -0.01, 0}, {0.07, 0.04, 0}};
+  s.outlets.push_back(Box{{0.045, -0.01, 0}, {0.07, 0.04, 0}});
+  Inlet in;
+  in.centre      = {0.0, 0.015, 0};
+  in.direction   = {1, 0, 0};
+  in.radius      = 0.003;
+  in.speed_table = {{0., 50.}};
+  s.inlets.push_back(in);
+  s.materials[0] = FluidMaterial{2400., 1.3e-3};
+  Simulation<2> sim(s);
+  double        max_err = 0.;
+  std::size_t   max_leak = 0, through_gap = 0;
+  while (sim.time() < 1.5e-3)
+    {
+      sim.step();
+      const auto d = sim.diagnostics();
+      ASSERT_TRUE(std::isfinite(d.kinetic_energy)) << "t = " << sim.time();
+      max_err  = std::max(max_err, d.max_density_error);
+      max_leak = std::max(max_leak, d.n_leaked);
+      const auto &p = sim.particles();
+      for (std::size_t i = 0; i < p.n_particles(); ++i)
+        if (p.kind[i] == ParticleKind::fluid && p.position[i][0] > 0.036)
+          ++through_gap;
+    }
+  const auto d = sim.diagnostics();
+  std::printf("  jet: max leaks %zu, max density error %.3f, particle-steps "
+              "behind the baffle %zu\n",
+              max_leak,
+              max_err,
+              through_gap);
+  EXPECT_GT(through_gap, 0u);
+  EXPECT_NEAR(d.mass_injected,
+              d.mass_inside + d.mass_removed,
+              1e-12 * d.mass_injected);
+  EXPECT_EQ(max_leak, 0u);
+  EXPECT_LT(max_err, 0.03);
+}

@@ -26,13 +26,17 @@ namespace sphcast
       start(double melt_energy, double mould_energy);
 
       /**
-       * Record one coupling step ending with @p melt_energy and
-       * @p mould_energy [J], during which @p outer_heat_loss [J] left through
-       * boundaries other than the interface (mould outer surface, thermal
-       * walls of the melt). Returns the step's relative imbalance.
+       * Record one coupling step: the melt's energy changed by
+       * @p melt_change, the mould's by @p mould_change, and
+       * @p outer_heat_loss left through boundaries other than the interface
+       * (mould outer surface, cooling channels, other thermal walls) [J].
+       * The changes are passed, not the energies, because the difference of
+       * two large sums loses the digits that the ledger is about: a melt
+       * holding 1e6 J exchanging 1 J per step would otherwise be checked to
+       * 1e-10 only. Returns the step's relative imbalance.
        */
       double
-      record(double melt_energy, double mould_energy, double outer_heat_loss);
+      record(double melt_change, double mould_change, double outer_heat_loss);
 
       /// Largest relative imbalance of any step so far [-].
       double
@@ -45,18 +49,18 @@ namespace sphcast
       double
       run_relative_error() const;
 
-      /// Heat the melt has lost since start() [J].
+      /// Change of the melt's energy since start() [J] (negative: lost).
       double
       melt_energy_change() const
       {
-        return melt_now - melt_start;
+        return melt_total;
       }
 
-      /// Heat the mould has gained since start() [J].
+      /// Change of the mould's stored energy since start() [J].
       double
       mould_energy_change() const
       {
-        return mould_now - mould_start;
+        return mould_total;
       }
 
       /// Heat lost through outer boundaries since start() [J].
@@ -75,7 +79,7 @@ namespace sphcast
 
     private:
       double       melt_start = 0., mould_start = 0.;
-      double       melt_now = 0., mould_now = 0.;
+      double       melt_total = 0., mould_total = 0.;
       double       total_outer_loss = 0.;
       double       max_step_error   = 0.;
       unsigned int steps            = 0;

@@ -133,6 +133,11 @@ namespace sphcast
       /// Surface normal (into the cavity) at each sample.
       std::vector<sph::Vec<dim>> normal_of_sample;
 
+      /// m H of each particle id at the start of a step [J].
+      std::vector<double> energy_before;
+      /// 1 where energy_before is set (2 once matched after the step).
+      std::vector<std::uint8_t> present_before;
+
       EnergyLedger energy;
       double       total_interface_heat = 0.;
       double       last_rate            = 0.;
