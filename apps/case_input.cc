@@ -9,7 +9,10 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <nlohmann/json.hpp>
+
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 
@@ -28,6 +31,56 @@ namespace sphcast
       while (words >> word)
         s += (s.empty() ? "" : " ") + word;
       return s;
+    }
+
+    /**
+     * Read a JSON case (deal.II's layout: nested objects per subsection,
+     * each entry a string or {"value": string}) entry by entry, so that a
+     * rejected value names its parameter.
+     */
+    void
+    read_json(dealii::ParameterHandler &prm, const std::string &file)
+    {
+      nlohmann::json tree;
+      try
+        {
+          std::ifstream in(file);
+          tree = nlohmann::json::parse(in);
+        }
+      catch (const std::exception &e)
+        {
+          throw InputError(file, "", "is not valid JSON: " + std::string(e.what()));
+        }
+      std::function<void(const nlohmann::json &, const std::string &)> walk =
+        [&](const nlohmann::json &node, const std::string &path) {
+          for (auto it = node.begin(); it != node.end(); ++it)
+            {
+              const std::string name = path.empty() ? it.key() : path + "/" + it.key();
+              std::string value;
+              if (it->is_object() && it->contains("value"))
+                value = (*it)["value"].is_string() ?
+                          (*it)["value"].get<std::string>() :
+                          (*it)["value"].dump();
+              else if (it->is_object())
+                {
+                  prm.enter_subsection(it.key());
+                  walk(*it, name);
+                  prm.leave_subsection();
+                  continue;
+                }
+              else
+                value = it->is_string() ? it->get<std::string>() : it->dump();
+              try
+                {
+                  prm.set(it.key(), value);
+                }
+              catch (const dealii::ExceptionBase &e)
+                {
+                  throw InputError(file, name, plain_message(e));
+                }
+            }
+        };
+      walk(tree, "");
     }
 
     bool
@@ -114,10 +167,7 @@ namespace sphcast
     try
       {
         if (ends_with(file, ".json"))
-          {
-            std::ifstream in(file);
-            prm.parse_input_from_json(in);
-          }
+          read_json(prm, file);
         else
           prm.parse_input(file, "", false, false);
       }

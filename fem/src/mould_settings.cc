@@ -461,7 +461,10 @@ namespace sphcast
                               Anything(),
                               "Library material whose values fill the "
                               "entries left empty.");
-            prm.declare_entry("Density", "", Anything(), "[kg/m^3]");
+            prm.declare_entry("Density",
+                              "",
+                              Anything(),
+                              "Density [kg/m^3]; empty: the base material's.");
             prm.declare_entry("Thermal conductivity",
                               "",
                               Anything(),
@@ -524,16 +527,21 @@ namespace sphcast
           prm.declare_entry("Max nonlinear iterations",
                             "30",
                             Integer(1, 1000),
-                            "");
+                            "Largest number of Newton/Picard iterations per "
+                            "step [-]; more stops the run with an error.");
           prm.declare_entry("ARKODE relative tolerance",
                             "1e-6",
                             Double(0.),
-                            "");
+                            "Relative local error tolerance of ARKODE [-].");
           prm.declare_entry("ARKODE absolute tolerance",
                             "1e-4",
                             Double(0.),
-                            "[K]");
-          prm.declare_entry("ARKODE maximum order", "3", Integer(2, 5), "");
+                            "Absolute local error tolerance of ARKODE [K].");
+          prm.declare_entry("ARKODE maximum order",
+                            "3",
+                            Integer(2, 5),
+                            "Highest order of ARKODE's implicit "
+                            "Runge-Kutta methods [-].");
         }
         prm.leave_subsection();
 
@@ -552,8 +560,16 @@ namespace sphcast
         prm.declare_entry("Adaptive", "false", Bool(), "Kelly refinement.");
         prm.declare_entry("Interval", "10", Integer(1), "Steps between them.");
         prm.declare_entry("Max cells", "100000", Integer(1), "Cell cap.");
-        prm.declare_entry("Refine fraction", "0.3", Double(0., 1.), "");
-        prm.declare_entry("Coarsen fraction", "0.03", Double(0., 1.), "");
+        prm.declare_entry("Refine fraction",
+                          "0.3",
+                          Double(0., 1.),
+                          "Share of cells with the largest Kelly indicator "
+                          "refined at each adaptation [-].");
+        prm.declare_entry("Coarsen fraction",
+                          "0.03",
+                          Double(0., 1.),
+                          "Share of cells with the smallest Kelly indicator "
+                          "coarsened at each adaptation [-].");
         prm.declare_entry("Max level",
                           "2",
                           Integer(0, 10),

@@ -575,9 +575,9 @@ namespace sphcast
     Simulation<dim>::Implementation::add_inlet_layer(const std::size_t k,
                                                      const double      s_layer)
     {
-      const InletState &st   = inlets[k];
-      const double      rho0 = eos[st.material].reference_density();
-      const Vec<dim>    v    = inlet_speed(k, time) * st.n;
+      const InletState &st         = inlets[k];
+      const double      rho0       = eos[st.material].reference_density();
+      const Vec<dim>    v          = inlet_speed(k, time) * st.n;
       p.viscosity_of_new_particles = mu[st.material];
       for (const auto &c : st.cross_section)
         {
@@ -667,15 +667,14 @@ namespace sphcast
           if (s.viscosity != ViscosityModel::none && !p.viscosity.empty())
             {
               double nu_max = 0.;
-#pragma omp parallel for num_threads(n_threads) reduction(max \
+#pragma omp parallel for num_threads(n_threads) reduction(max       \
                                                           : nu_max) \
   schedule(static)
               for (std::size_t i = 0; i < n; ++i)
                 if (p.kind[i] == ParticleKind::fluid)
                   nu_max = std::max(nu_max, p.viscosity[i] / p.density[i]);
               if (nu_max > 0.)
-                dt = std::min(dt,
-                              s.cfl_viscous * h * h / (nu_max * stiffness));
+                dt = std::min(dt, s.cfl_viscous * h * h / (nu_max * stiffness));
             }
         }
       const StepContext<dim> ctx = context();
@@ -869,8 +868,8 @@ namespace sphcast
       const bool        no_slip = s.slip == SlipCondition::no_slip;
       const ViscosityCleary1998<dim> cleary(xi, eta2);
       const ViscosityMorris1997<dim> morris(eta2);
-      const ViscosityModel           visc = s.viscosity;
-      const bool per_particle_mu           = !p.viscosity.empty();
+      const ViscosityModel           visc            = s.viscosity;
+      const bool                     per_particle_mu = !p.viscosity.empty();
       // Monaghan (1994) repulsion with r0 = dp and D = 0.1 c0^2: strong
       // enough to stop a particle at the sound speed's tenth (the flow's
       // scale), soft enough that its stiffness 8 D/r0^2 stays inside the

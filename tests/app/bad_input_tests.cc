@@ -118,3 +118,44 @@ TEST(BadInput, UnknownOptionAndCommandAreRejected)
   EXPECT_NE(r.err.find("[1, 1024]"), std::string::npos) << r.err;
   EXPECT_TRUE(nothing_written(dir));
 }
+
+TEST(BadInput, NegativeDensityIsRejected)
+{
+  expect_rejected("negative_density",
+                  "run",
+                  "subsection Melt\n  set Density = -2400\nend\n",
+                  {"case.prm", "Melt/Density", "> 0"});
+}
+
+TEST(BadInput, ContradictorySettingsAreRejected)
+{
+  // A mould exchanges heat with the melt; without heat there is nothing to
+  // exchange.
+  const std::string melt = "subsection Geometry\n"
+                           "  set Particle spacing = 0.002\n"
+                           "  set Container boxes = 0,0 : 0.02,0.02\n"
+                           "  set Fluid boxes = 0,0 : 0.02,0.01\nend\n";
+  expect_rejected("mould_without_heat",
+                  "run",
+                  melt + "subsection Mould\n  set Enabled = true\nend\n"
+                  "subsection Heat\n  set Enabled = false\nend\n",
+                  {"case.prm", "Mould/Enabled", "Heat/Enabled"});
+  expect_rejected("solidus_above_liquidus",
+                  "run",
+                  melt + "subsection Heat\n  set Enabled = true\nend\n"
+                  "subsection Solidification\n  set Enabled = true\n"
+                  "  set Solidus temperature = 650\n"
+                  "  set Liquidus temperature = 613\nend\n",
+                  {"case.prm", "Solidus temperature"});
+}
+
+TEST(BadInput, JsonCaseFilesAreCheckedToo)
+{
+  const std::string dir = fresh_directory("json_out_of_range");
+  write_text(dir + "/case.json", "{ \"Dimension\": \"4\" }\n");
+  const auto r = run_sphcast("run case.json", dir);
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find("case.json"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("Dimension"), std::string::npos) << r.err;
+  EXPECT_TRUE(nothing_written(dir));
+}

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <fstream>
 #include <gtest/gtest.h>
-#include <sstream>
 #include <sphcast/sph/simulation.h>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -58,11 +58,10 @@ namespace
 TEST(FlowDamBreak, MartinMoyce2D)
 {
   const double a = 0.05715, g = 9.81, n = 20, dp = a / n;
-  const auto   front = read_csv(std::string(SPHCAST_SHARED_DIR) +
-                              "/data/martin_moyce_1952.csv");
-  const auto   height =
-    read_csv(std::string(SPHCAST_SHARED_DIR) +
-             "/data/martin_moyce_1952_residual_height.csv");
+  const auto   front =
+    read_csv(std::string(SPHCAST_SHARED_DIR) + "/data/martin_moyce_1952.csv");
+  const auto height = read_csv(std::string(SPHCAST_SHARED_DIR) +
+                               "/data/martin_moyce_1952_residual_height.csv");
   ASSERT_GE(front.size(), 13u);
   ASSERT_GE(height.size(), 10u);
 
@@ -108,8 +107,7 @@ TEST(FlowDamBreak, MartinMoyce2D)
       ASSERT_EQ(sim.diagnostics().n_leaked, 0u);
       const double T   = sim.time() * std::sqrt(2 * g / a);
       const double tau = sim.time() * std::sqrt(g / a);
-      for (; k < front.size() && front[k].first <= T_end &&
-             T >= front[k].first;
+      for (; k < front.size() && front[k].first <= T_end && T >= front[k].first;
            ++k)
         {
           const double z = front_z(), e = z / front[k].second - 1.;

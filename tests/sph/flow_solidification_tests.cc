@@ -60,18 +60,18 @@ namespace
   mushy_melt(const double T0)
   {
     HeatSettings heat;
-    heat.enabled             = true;
-    heat.initial_temperature = T0;
-    heat.melt.name           = "constant";
-    heat.melt.density        = rho0;
-    heat.melt.conductivity   = ThermalPropertyTable(1.);
-    heat.melt.specific_heat  = ThermalPropertyTable(1000.);
-    heat.melt.viscosity      = ThermalPropertyTable(mu_liquid);
-    heat.wall.type           = ThermalWallType::adiabatic;
-    auto &sol                = heat.solidification;
-    sol.enabled              = true;
-    sol.solidus_temperature  = 500.;
-    sol.liquidus_temperature = 600.;
+    heat.enabled                    = true;
+    heat.initial_temperature        = T0;
+    heat.melt.name                  = "constant";
+    heat.melt.density               = rho0;
+    heat.melt.conductivity          = ThermalPropertyTable(1.);
+    heat.melt.specific_heat         = ThermalPropertyTable(1000.);
+    heat.melt.viscosity             = ThermalPropertyTable(mu_liquid);
+    heat.wall.type                  = ThermalWallType::adiabatic;
+    auto &sol                       = heat.solidification;
+    sol.enabled                     = true;
+    sol.solidus_temperature         = 500.;
+    sol.liquidus_temperature        = 600.;
     sol.solvent_melting_temperature = 700.;
     sol.model                       = SolidFractionModel::lever_rule;
     sol.freeze_at_coherency         = false;
