@@ -64,8 +64,8 @@ namespace sphcast
       for (const int dim : {2, 3})
         {
           std::vector<unsigned> refinements =
-            dim == 2 ? std::vector<unsigned>{3, 4, 5} :
-                       std::vector<unsigned>{1, 2, 3};
+            dim == 2 ? std::vector<unsigned>{4, 5, 6} :
+                       std::vector<unsigned>{2, 3, 4};
           if (cl.quick)
             refinements.resize(2);
           for (const auto &r : fem::benchmark_mould(dim, refinements))

@@ -36,6 +36,34 @@ namespace sphcast
       "both sides' conduction: 'inf' for perfect contact, a number, or a "
       "time table 't0:h0, t1:h1, ...' [s:W/(m^2 K)], linear in between "
       "(permanent mould ~5000, HPDC 1e4-1e5, sand 60-260).");
+    prm.declare_entry(
+      "Scheme",
+      "Explicit",
+      Selection("Explicit|Implicit"),
+      "Explicit: staggered, the melt sees the mould temperatures of the "
+      "start of each coupling step (one pass; stable while the coupling step "
+      "is short against the interface time scale, docs/verification.md). "
+      "Implicit: fixed-point iterations with Aitken relaxation until the "
+      "melt sees the mould temperatures of the end of the step (stiff "
+      "interfaces: chills, h >= 1e4); needs a scene at rest (Flow/Enabled = "
+      "false, no inlets, outlets or pistons) and a mould without adaptive "
+      "refinement.");
+    prm.declare_entry("Relaxation",
+                      "0.5",
+                      Double(0., 1.),
+                      "Implicit: relaxation factor of the first fixed-point "
+                      "iteration of each step (0, 1] [-]; Aitken adapts it "
+                      "after that.");
+    prm.declare_entry("Max iterations",
+                      "30",
+                      Integer(1, 1000),
+                      "Implicit: fixed-point iterations per coupling step at "
+                      "most [-].");
+    prm.declare_entry("Tolerance",
+                      "0.001",
+                      Double(0.),
+                      "Implicit: stop when the mould temperatures seen by the "
+                      "melt change by less than this [K].");
     prm.leave_subsection();
   }
 
@@ -55,6 +83,28 @@ namespace sphcast
     coupling::CouplingSettings s;
     prm.enter_subsection("Coupling");
     s.sph_steps_per_coupling_step = prm.get_integer("Sub-steps");
+    s.scheme = prm.get("Scheme") == "Implicit" ?
+                 coupling::CouplingScheme::implicit_fixed_point :
+                 coupling::CouplingScheme::explicit_staggered;
+    s.relaxation     = prm.get_double("Relaxation");
+    s.max_iterations = prm.get_integer("Max iterations");
+    s.tolerance      = prm.get_double("Tolerance");
+    if (!(s.relaxation > 0.))
+      {
+        prm.leave_subsection();
+        throw InputError(file,
+                         "Coupling/Relaxation",
+                         "must be > 0 (0 would never move)",
+                         "a number in (0, 1]");
+      }
+    if (!(s.tolerance > 0.))
+      {
+        prm.leave_subsection();
+        throw InputError(file,
+                         "Coupling/Tolerance",
+                         "must be > 0",
+                         "a temperature change > 0 [K]");
+      }
     const std::string name = "Coupling/Interfacial heat transfer coefficient";
     const std::string text = prm.get("Interfacial heat transfer coefficient");
     prm.leave_subsection();
@@ -111,5 +161,38 @@ namespace sphcast
     if (s.heat_transfer_coefficient.empty())
       throw InputError(file, name, "is empty", allowed);
     return s;
+  }
+
+  void
+  check_coupling_settings(const coupling::CouplingSettings &coupling,
+                          const sph::SceneSettings         &scene,
+                          const fem::MouldSettings         &mould,
+                          const std::string                &file)
+  {
+    if (coupling.scheme != coupling::CouplingScheme::implicit_fixed_point)
+      return;
+    const std::string allowed =
+      "Coupling/Scheme = Explicit, or a thermal-only scene at rest";
+    if (scene.flow_enabled)
+      throw InputError(file,
+                       "Coupling/Scheme",
+                       "Implicit reruns the coupling step's SPH sub-steps "
+                       "from saved thermal arrays, which needs particles at "
+                       "rest, but Flow/Enabled = true",
+                       allowed);
+    if (!scene.inlets.empty() || !scene.outlets.empty() ||
+        !scene.pistons.empty())
+      throw InputError(file,
+                       "Coupling/Scheme",
+                       "Implicit needs a scene whose particles neither "
+                       "appear, leave nor move (no inlets, outlets, pistons)",
+                       allowed);
+    if (mould.adaptive_refinement)
+      throw InputError(file,
+                       "Coupling/Scheme",
+                       "Implicit mirrors the mould node by node in a trial "
+                       "solver, which adaptive refinement would break",
+                       "Coupling/Scheme = Explicit, or "
+                       "Mould/Refinement/Adaptive = false");
   }
 } // namespace sphcast

@@ -2,6 +2,8 @@
 #define sphcast_apps_coupling_parameters_h
 
 #include <sphcast/coupling/melt_mould_coupling.h>
+#include <sphcast/fem/mould_settings.h>
+#include <sphcast/sph/scene_settings.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -11,8 +13,9 @@ namespace sphcast
 {
   /**
    * Declare `subsection Coupling` and `Mould/Enabled` for `sphcast run`:
-   * whether the scene has an FEM mould, the sub-cycling K and the
-   * interfacial heat-transfer coefficient.
+   * whether the scene has an FEM mould, the sub-cycling K, the interfacial
+   * heat-transfer coefficient and the coupling scheme (`Scheme`,
+   * `Relaxation`, `Max iterations`, `Tolerance`).
    */
   void
   declare_coupling_parameters(dealii::ParameterHandler &prm);
@@ -23,11 +26,25 @@ namespace sphcast
 
   /**
    * Read `subsection Coupling`; throws InputError(file, "Coupling/...", ...)
-   * for a malformed heat-transfer table.
+   * for a malformed heat-transfer table or relaxation/tolerance <= 0.
    */
   coupling::CouplingSettings
   parse_coupling_parameters(dealii::ParameterHandler &prm,
                             const std::string        &file);
+
+  /**
+   * Check the coupling against the scene and the mould it couples: the
+   * implicit scheme needs particles at rest (Flow/Enabled = false, no
+   * inlets, outlets, pistons) and a mould without adaptive refinement.
+   * Throws InputError(file, "Coupling/Scheme", ...). Call before building
+   * coupling::MeltMouldCoupling (which checks the same with
+   * std::invalid_argument).
+   */
+  void
+  check_coupling_settings(const coupling::CouplingSettings &coupling,
+                          const sph::SceneSettings         &scene,
+                          const fem::MouldSettings         &mould,
+                          const std::string                &file);
 } // namespace sphcast
 
 #endif

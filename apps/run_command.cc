@@ -14,12 +14,14 @@
 #include <sphcast/fem/mould_settings.h>
 #include <sphcast/fem/mould_solver.h>
 #include <sphcast/sph/heat_physics_module.h>
+#include <sphcast/sph/scene_geometry.h>
 #include <sphcast/sph/simulation.h>
 
 #include <deal.II/base/data_out_base.h>
 
 #include <sphcast/common/atomic_file.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -77,6 +79,124 @@ namespace sphcast
         }
       return "";
     }
+
+    /// Whether @p b is the empty box (lower == upper in the first dim
+    /// coordinates), the settings' "not given".
+    template <int dim>
+    bool
+    sph_box_empty(const sph::Box &b)
+    {
+      for (int d = 0; d < dim; ++d)
+        if (b.upper[d] > b.lower[d])
+          return false;
+      return true;
+    }
+
+    /**
+     * Where the fluid particles that the simulation counts as leaked are.
+     * The simulation counts a fluid particle more than half a spacing behind
+     * a wall surface (or outside the domain) as leaked, but does not name
+     * it; this rebuilds the scene geometry once (on the first count) and
+     * applies the same test to find the deepest one.
+     *
+     * Half a spacing behind the surface is where the first row of dummy
+     * wall particles sits: a melt particle squeezed in between them has not
+     * left the mould, and WCSPH with Adami walls puts an isolated splash
+     * particle there now and then (tests/sph/flow_scene_tests.cc, Jet50...,
+     * issue 3). Beyond one spacing it has passed that row, which is a leak
+     * by any reading: the run stops there (or outside the domain), and
+     * counts the shallower ones as wall contacts.
+     */
+    template <int dim>
+    class LeakInspector
+    {
+    public:
+      LeakInspector(const sph::Simulation<dim> &simulation,
+                    const std::string          &input_file)
+        : sim(simulation)
+        , file(input_file)
+      {}
+
+      /// The deepest leaked fluid particle: depth behind the surface or
+      /// beyond the domain [m] (0: none), its index, and whether it is
+      /// outside the domain box.
+      struct Worst
+      {
+        double      depth   = 0.;
+        std::size_t index   = 0;
+        bool        outside = false;
+      };
+
+      Worst
+      find()
+      {
+        const sph::SceneSettings &s  = sim.settings();
+        const double              dp = sim.particle_spacing();
+        if (!geometry)
+          {
+            geometry = std::make_unique<sph::SceneGeometry<dim>>(s, file);
+            lo       = geometry->lower();
+            hi       = geometry->upper();
+            if (sph_box_empty<dim>(s.domain))
+              for (int d = 0; d < dim; ++d)
+                {
+                  // The simulation's default domain: the geometry's box
+                  // grown by 10 % (plus the wall layers: larger still).
+                  const double m = 0.1 * (hi[d] - lo[d]);
+                  lo[d] -= m;
+                  hi[d] += m;
+                }
+          }
+        const auto &p = sim.particles();
+        Worst       w;
+        for (std::size_t i = 0; i < p.n_particles(); ++i)
+          {
+            if (p.kind[i] != sph::ParticleKind::fluid)
+              continue;
+            double depth = 0.;
+            bool   out   = false;
+            for (int d = 0; d < dim; ++d)
+              if (!s.periodic[d])
+                {
+                  depth = std::max({depth,
+                                    lo[d] - p.position[i][d],
+                                    p.position[i][d] - hi[d]});
+                  out   = out || p.position[i][d] < lo[d] ||
+                        p.position[i][d] > hi[d];
+                }
+            if (!out)
+              {
+                const double dist = geometry->distance(p.position[i]);
+                if (dist < -0.5 * dp)
+                  depth = -dist;
+              }
+            if (depth > w.depth)
+              w = {depth, i, out};
+          }
+        return w;
+      }
+
+      /// "particle ID at (x, y) m, speed V m/s, D mm inside a wall".
+      std::string
+      describe(const Worst &w) const
+      {
+        const auto        &p = sim.particles();
+        std::ostringstream m;
+        m << "particle " << p.id[w.index] << " at (";
+        for (int d = 0; d < dim; ++d)
+          m << (d ? ", " : "") << p.position[w.index][d];
+        m << ") m, speed " << norm(p.velocity[w.index]) << " m/s, "
+          << 1e3 * w.depth << " mm "
+          << (w.outside ? "outside the domain" : "inside a wall");
+        return m.str();
+      }
+
+    private:
+      const sph::Simulation<dim>               &sim;
+      const std::string                         file;
+      std::unique_ptr<sph::SceneGeometry<dim>> geometry;
+      sph::Vec<dim>                             lo, hi;
+    };
 
     template <int dim>
     int
@@ -174,8 +294,16 @@ namespace sphcast
         f.emplace_back("niyama", std::vector<double>(p.n_particles()));
         f.emplace_back("cooling_rate_K_per_s",
                        std::vector<double>(p.n_particles()));
+        const double nan = std::numeric_limits<double>::quiet_NaN();
         for (std::size_t i = 0; i < p.n_particles(); ++i)
           {
+            // Records exist only for ids the thermal solver has seen: walls
+            // and the inlet buffer of a cavity that starts empty have none.
+            if (p.id[i] >= co.n_records())
+              {
+                f[0].second[i] = f[1].second[i] = f[2].second[i] = nan;
+                continue;
+              }
             const auto &r = co.record(p.id[i]);
             f[0].second[i] = r.local_solidification_time();
             f[1].second[i] = r.niyama;
@@ -183,7 +311,11 @@ namespace sphcast
           }
         return f;
       };
+      double last_field_time = -1.;
       auto write_fields = [&]() {
+        if (sim.time() == last_field_time)
+          return;
+        last_field_time = sim.time();
         particle_output.write(sim.particles(), sim.time(), casting_fields());
         if (mould)
           {
@@ -208,7 +340,13 @@ namespace sphcast
                               "fill_fraction",
                               "max_density_error",
                               "leaked_particles"});
+      // One row per instant: the final row is not repeated when the last
+      // step landed on an output time.
+      double last_ledger_time = -1.;
       auto add_ledger_row = [&](const sph::Diagnostics &d) {
+        if (sim.time() == last_ledger_time)
+          return;
+        last_ledger_time = sim.time();
         ledger.add_row({sim.time(),
                         d.kinetic_energy,
                         d.potential_energy,
@@ -242,17 +380,27 @@ namespace sphcast
             columns.push_back(n + "_C");
           probe_csv = &out.csv("mould_probes", columns);
         }
-      double time_fully_solid = std::numeric_limits<double>::quiet_NaN();
-      double peak_mould_probe = -std::numeric_limits<double>::infinity();
+      const double nan              = std::numeric_limits<double>::quiet_NaN();
+      double       time_fully_solid = nan;
+      double       time_first_solid = nan;
+      double       max_solid        = 0.;
+      // Peaks: per probe, and over the cavity wall (the interface points).
+      // With the melt the only heat source, the maximum principle puts the
+      // mould's hottest point on that wall, so the interface maximum stands
+      // for the maximum over the field (to within the FE interpolation).
+      std::vector<double> peak_probe;
+      double peak_wall = -std::numeric_limits<double>::infinity();
+      double peak_wall_time = nan;
       double last_step_error  = 0.;
+      double last_thermal_time = -1.;
       auto add_thermal_rows = [&]() {
+        if (sim.time() == last_thermal_time)
+          return;
+        last_thermal_time = sim.time();
         if (thermal_csv)
           {
             const auto &l  = heat_module->solver().ledger();
             const double f = heat_module->solver().mean_solid_fraction(sim.particles());
-            if (heat.solidification.enabled && f >= 1. - 1e-12 &&
-                std::isnan(time_fully_solid))
-              time_fully_solid = sim.time();
             thermal_csv->add_row({sim.time(),
                                   l.content,
                                   l.heat_to_walls,
@@ -264,20 +412,64 @@ namespace sphcast
         if (probe_csv)
           {
             std::vector<double> row{sim.time()};
-            for (const double T : mould->probe_temperatures())
+            const auto T = mould->probe_temperatures();
+            peak_probe.resize(T.size(), -std::numeric_limits<double>::infinity());
+            for (std::size_t k = 0; k < T.size(); ++k)
               {
-                row.push_back(T - 273.15);
-                peak_mould_probe = std::max(peak_mould_probe, T - 273.15);
+                row.push_back(T[k] - 273.15);
+                peak_probe[k] = std::max(peak_probe[k], T[k] - 273.15);
               }
             probe_csv->add_row(row);
           }
+        if (mould)
+          for (const double T : mould->interface_temperatures())
+            if (T - 273.15 > peak_wall)
+              {
+                peak_wall      = T - 273.15;
+                peak_wall_time = sim.time();
+              }
       };
       add_thermal_rows();
+
+      // Solidification milestones, from the particles (cheap: one pass).
+      // Melt is fluid or frozen; the inlet buffer has not been poured yet.
+      auto track_solidification = [&]() {
+        if (!heat_module || !heat.solidification.enabled)
+          return;
+        const auto &p = sim.particles();
+        double      f_max = 0.;
+        std::size_t n_melt = 0;
+        for (std::size_t i = 0; i < p.n_particles(); ++i)
+          if (p.kind[i] == sph::ParticleKind::fluid ||
+              p.kind[i] == sph::ParticleKind::frozen)
+            {
+              f_max = std::max(f_max, p.solid_fraction[i]);
+              ++n_melt;
+            }
+        max_solid = std::max(max_solid, f_max);
+        if (f_max > 0. && std::isnan(time_first_solid))
+          time_first_solid = sim.time();
+        if (n_melt > 0 && std::isnan(time_fully_solid) &&
+            heat_module->solver().mean_solid_fraction(p) >= 1. - 1e-12)
+          time_fully_solid = sim.time();
+      };
+
+      // The fill time is the first time the fill region is this full: a
+      // weakly compressible melt on a disordered lattice never packs the
+      // region's lattice capacity exactly.
+      constexpr double fill_threshold = 0.99;
+      const bool       track_fill     = !sph_box_empty<dim>(scene.fill_region);
+      double           fill_time      = nan;
+      double           fill_max       = 0.;
 
       Progress    progress(end_time, case_name, std::cout);
       double      next_field = field_interval;
       double      next_probe = probe_interval;
       std::string failure;
+      bool        non_finite = false;
+      LeakInspector<dim> leaks(sim, file);
+      std::size_t n_wall_contact_checks = 0, max_wall_contacts = 0;
+      double      deepest_wall_contact = 0.;
       double      max_mass_error = 0.;
       unsigned long long particle_steps = 0;
       while (sim.time() < end_time * (1. - 1e-12))
@@ -295,41 +487,91 @@ namespace sphcast
           particle_steps += (sim.n_steps() - steps_before) *
                             sim.particles().n_particles();
           progress.update(sim.time(), sim.n_steps());
+
+          // Health check after every step (every coupling step, i.e. every
+          // K SPH steps, with a mould): one pass over the particles, a few
+          // per cent of a step. A NaN or a leaked particle stops the run
+          // here, with the particle named, before it spreads into output.
+          const sph::Diagnostics d = sim.diagnostics();
+          if (d.mass_injected > 0)
+            max_mass_error = std::max(
+              max_mass_error,
+              std::abs(d.mass_injected - d.mass_inside - d.mass_removed) /
+                d.mass_injected);
+          {
+            const std::string bad = first_non_finite(sim.particles());
+            if (!bad.empty())
+              {
+                std::ostringstream m;
+                m << "step " << sim.n_steps() << ", t = " << sim.time()
+                  << " s: non-finite state: " << bad;
+                failure    = m.str();
+                non_finite = true;
+              }
+            else if (d.n_leaked > 0)
+              {
+                const auto w = leaks.find();
+                if (w.outside || w.depth > sim.particle_spacing())
+                  {
+                    std::ostringstream m;
+                    m << "step " << sim.n_steps() << ", t = " << sim.time()
+                      << " s: a fluid particle left the mould: "
+                      << leaks.describe(w) << " (" << d.n_leaked
+                      << " fluid particle(s) more than half a spacing "
+                         "behind a wall or outside the domain)";
+                    failure = m.str();
+                  }
+                else if (w.depth > 0.)
+                  {
+                    // In the first wall row, not through it: counted.
+                    if (n_wall_contact_checks == 0)
+                      {
+                        std::ostringstream m;
+                        m << "step " << sim.n_steps() << ", t = "
+                          << sim.time()
+                          << " s: warning: a fluid particle entered the first "
+                             "wall row (not through it; the run goes on): "
+                          << leaks.describe(w);
+                        out.log(m.str());
+                      }
+                    ++n_wall_contact_checks;
+                    max_wall_contacts =
+                      std::max<std::size_t>(max_wall_contacts, d.n_leaked);
+                    deepest_wall_contact =
+                      std::max(deepest_wall_contact, w.depth);
+                  }
+              }
+          }
+          if (!failure.empty())
+            {
+              add_ledger_row(d);
+              break;
+            }
+          if (track_fill)
+            {
+              fill_max = std::max(fill_max, d.fill_fraction);
+              if (std::isnan(fill_time) && d.fill_fraction >= fill_threshold)
+                {
+                  fill_time = sim.time();
+                  std::ostringstream m;
+                  m << "t = " << sim.time() << " s: the fill region is "
+                    << fill_threshold * 100 << " % full (fill time)";
+                  out.log(m.str());
+                }
+            }
+          track_solidification();
+
           const bool probe_now = sim.time() >= next_probe - 1e-15;
           const bool field_now =
             field_interval > 0 && sim.time() >= next_field - 1e-15;
           if (probe_now || field_now)
             {
-              const sph::Diagnostics d = sim.diagnostics();
               add_ledger_row(d);
               add_thermal_rows();
-              if (d.mass_injected > 0)
-                max_mass_error = std::max(
-                  max_mass_error,
-                  std::abs(d.mass_injected - d.mass_inside - d.mass_removed) /
-                    d.mass_injected);
-              const std::string bad = first_non_finite(sim.particles());
-              if (!bad.empty())
-                {
-                  std::ostringstream s;
-                  s << "step " << sim.n_steps() << ", t = " << sim.time()
-                    << " s: non-finite state: " << bad;
-                  failure = s.str();
-                  break;
-                }
-              if (d.n_leaked > 0)
-                {
-                  std::ostringstream s;
-                  s << "step " << sim.n_steps() << ", t = " << sim.time()
-                    << " s: " << d.n_leaked
-                    << " fluid particles left the domain or entered a wall";
-                  failure = s.str();
-                  break;
-                }
               while (next_probe <= sim.time())
                 next_probe += probe_interval > 0 ? probe_interval : 1e300;
             }
-          if (field_now && failure.empty())
+          if (field_now)
             {
               write_fields();
               out.flush_csv();
@@ -338,8 +580,12 @@ namespace sphcast
             }
         }
       progress.finish(sim.time(), sim.n_steps());
-      if (failure.empty())
+      if (!non_finite)
         {
+          // The last state (also of a leak: where the particle went is the
+          // diagnostic ParaView shows).
+          if (failure.empty())
+            add_ledger_row(sim.diagnostics());
           add_thermal_rows();
           write_fields();
         }
@@ -394,12 +640,41 @@ namespace sphcast
                                            nlohmann::json(time_fully_solid);
           s["frozen_particles"] = heat_module->solver().n_frozen();
         }
+      auto number_or_null = [](const double v) {
+        return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+      };
+      if (heat_module && heat.solidification.enabled)
+        {
+          s["solidification_start_s"] = number_or_null(time_first_solid);
+          s["solid_fraction_max"]     = max_solid;
+        }
+      if (track_fill)
+        {
+          s["fill_time_s"]             = number_or_null(fill_time);
+          s["fill_time_threshold"]     = fill_threshold;
+          s["fill_fraction_max"]       = fill_max;
+        }
+      s["wall_contacts"] = {
+        {"checks_with_contact", n_wall_contact_checks},
+        {"max_particles", max_wall_contacts},
+        {"deepest_m", deepest_wall_contact}};
+      s["health_check_interval_steps"] =
+        coupler ? coupling_settings.sph_steps_per_coupling_step : 1u;
       if (mould)
         {
           s["mould_cells"] = mould->n_cells();
-          s["peak_mould_probe_temperature_C"] =
-            std::isfinite(peak_mould_probe) ? nlohmann::json(peak_mould_probe) :
-                                              nlohmann::json(nullptr);
+          double peak = -std::numeric_limits<double>::infinity();
+          nlohmann::json per_probe = nlohmann::json::object();
+          const auto     names     = mould->probe_names();
+          for (std::size_t k = 0; k < peak_probe.size() && k < names.size(); ++k)
+            {
+              per_probe[names[k]] = number_or_null(peak_probe[k]);
+              peak                = std::max(peak, peak_probe[k]);
+            }
+          s["peak_mould_probe_temperature_C"]  = number_or_null(peak);
+          s["peak_mould_probe_temperatures_C"] = per_probe;
+          s["peak_mould_wall_temperature_C"]   = number_or_null(peak_wall);
+          s["peak_mould_wall_time_s"]          = number_or_null(peak_wall_time);
         }
       s["mass_balance_relative_error"]   = max_mass_error;
       s["mass_ledger_kg"] = {{"injected", d.mass_injected},
@@ -424,6 +699,51 @@ namespace sphcast
         s["errors"] = nlohmann::json::object();
       out.write_summary();
 
+      {
+        // The figures of the run, in the log too (summary.json has them all).
+        auto fmt = [](const nlohmann::json &v, const char *unit) {
+          std::ostringstream t;
+          if (v.is_null())
+            t << "not reached";
+          else
+            t << v.get<double>() << unit;
+          return t.str();
+        };
+        std::ostringstream m;
+        m << "summary: " << sim.particles().n_particles() << " particles ("
+          << sim.n_fluid_particles() << " fluid), " << sim.n_steps()
+          << " steps, wall time " << wall << " s";
+        if (track_fill)
+          m << "\n  fill time (fill fraction >= " << fill_threshold
+            << "): " << fmt(s["fill_time_s"], " s") << ", final fill fraction "
+            << d.fill_fraction << ", largest " << fill_max;
+        if (s.contains("solidification_start_s"))
+          m << "\n  solidification: first solid "
+            << fmt(s["solidification_start_s"], " s") << ", fully solid "
+            << fmt(s["time_to_full_solidification_s"], " s")
+            << ", mean solid fraction "
+            << s["mean_solid_fraction"].get<double>() << ", largest "
+            << max_solid;
+        if (!s["energy_balance_relative_error"].is_null())
+          m << "\n  energy ledger: largest relative error per "
+            << (coupler ? "coupling step " : "run ")
+            << s["energy_balance_relative_error"].get<double>();
+        if (coupler)
+          m << " (whole run " << coupler->ledger().run_relative_error()
+            << "), heat into the mould " << coupler->interface_heat() << " J";
+        m << "\n  mass ledger: injected " << d.mass_injected << " kg, inside "
+          << d.mass_inside << " kg, removed " << d.mass_removed
+          << " kg, largest relative error " << max_mass_error;
+        if (mould)
+          {
+            m << "\n  peak mould temperatures: cavity wall "
+              << fmt(s["peak_mould_wall_temperature_C"], " °C");
+            for (const auto &[name, T] :
+                 s["peak_mould_probe_temperatures_C"].items())
+              m << ", " << name << " " << fmt(T, " °C");
+          }
+        out.log(m.str());
+      }
       if (!failure.empty())
         {
           out.log("sphcast: run stopped: " + failure);

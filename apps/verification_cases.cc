@@ -18,6 +18,8 @@
 #include <deal.II/base/mpi.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <iostream>
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -52,8 +54,8 @@ namespace sphcast
         scene.solidification_enabled = heat.solidification.enabled;
         const coupling::CouplingSettings cs =
           parse_coupling_parameters(prm, name);
-        const fem::MouldSettings ms =
-          fem::parse_mould_parameters(prm, name, false);
+        mould_settings = fem::parse_mould_parameters(prm, name, false);
+        check_coupling_settings(cs, scene, mould_settings, name);
 
         simulation = std::make_unique<sph::Simulation<2>>(scene);
         heat_module = std::make_shared<sph::HeatPhysicsModule<2>>(heat);
@@ -64,9 +66,29 @@ namespace sphcast
                                             sph::ThermalWallType::adiabatic,
                                             0.);
         // The coupling is serial in MPI: every rank runs the whole case.
-        mould = std::make_unique<fem::MouldSolver<2>>(ms, MPI_COMM_SELF);
+        mould = std::make_unique<fem::MouldSolver<2>>(mould_settings,
+                                                      MPI_COMM_SELF);
         coupler = std::make_unique<coupling::MeltMouldCoupling<2>>(
-          *simulation, heat_module, *mould, cs);
+          *simulation, heat_module, *mould, cs, &mould_settings);
+      }
+
+      /// Weighted mean mould temperature over the interface points whose
+      /// position satisfies @p select [K].
+      double
+      mould_surface_temperature(
+        const std::function<bool(const std::array<double, 2> &)> &select) const
+      {
+        const auto  T   = mould->interface_temperatures();
+        const auto &w   = mould->interface_weights();
+        const auto &x   = mould->interface_points();
+        double      sum = 0., area = 0.;
+        for (std::size_t q = 0; q < T.size(); ++q)
+          if (select(x[q]))
+            {
+              sum += w[q] * T[q];
+              area += w[q];
+            }
+        return sum / area;
       }
 
       /// Mean mould temperature over the interface points [K].
@@ -95,6 +117,7 @@ namespace sphcast
       }
 
       dealii::ParameterHandler                        prm;
+      fem::MouldSettings                              mould_settings;
       std::unique_ptr<sph::Simulation<2>>             simulation;
       std::shared_ptr<sph::HeatPhysicsModule<2>>      heat_module;
       std::unique_ptr<fem::MouldSolver<2>>            mould;
@@ -272,6 +295,455 @@ namespace sphcast
       return rows;
     }
 
+    /// Largest zig-zag of a time series: over every turning point, the
+    /// smaller of the two steps around it [same unit]. A smooth history has
+    /// turning points only where it is flat (near zero); an oscillating
+    /// coupling flips sign every step with its full amplitude.
+    double
+    oscillation(const std::vector<double> &v)
+    {
+      double worst = 0.;
+      for (std::size_t n = 1; n + 1 < v.size(); ++n)
+        {
+          const double a = v[n] - v[n - 1], b = v[n + 1] - v[n];
+          if (a * b < 0.)
+            worst = std::max(worst, std::min(std::abs(a), std::abs(b)));
+        }
+      return worst;
+    }
+
+    /// The prm text of a periodic melt slab [0, W] x [D, D + L] at rest on
+    /// an FEM block [0, W] x [0, D] whose top is the cavity; thermal only.
+    struct SlabOnBlock
+    {
+      double      dp = 5e-4, width = 4e-3, melt_height = 0.01, depth = 0.01;
+      unsigned    cells_x = 1, cells_y = 20, sub_steps = 5;
+      double      melt_celsius = 700., mould_celsius = 200.;
+      Body        melt{90., 2400., 1100., 700.};
+      std::string htc = "inf";
+      std::string scheme = "Explicit";
+      /// Extra solid boxes (a lid) and the heat module's thermal wall.
+      std::string solid_above;
+      std::string wall_type = "Adiabatic";
+      double      wall_celsius = 200.;
+      /// Mould materials, boundaries and material boxes (prm text).
+      std::string mould_materials;
+      std::string mould_boundaries;
+      std::string material_boxes;
+
+      std::string
+      text(const std::string &name) const
+      {
+        const double       W = width, D = depth, L = melt_height;
+        const double       top = D + L + (solid_above.empty() ? dp : 4 * dp);
+        std::ostringstream t;
+        t << "set Dimension = 2\nset Case name = " << name << "\n"
+          << "subsection Geometry\n"
+          << "  set Particle spacing = " << num(dp) << "\n"
+          << "  set Fluid boxes = 0," << num(D) << " : " << num(W) << ","
+          << num(D + L) << "\n"
+          << "  set Solid boxes = 0," << num(D - 3 * dp) << " : " << num(W)
+          << "," << num(D) << solid_above << "\n"
+          << "  set Domain = 0," << num(D - 4 * dp) << " : " << num(W) << ","
+          << num(top) << "\n"
+          << "  set Periodic = x\n"
+          << "end\n"
+          << "subsection Flow\n  set Enabled = false\nend\n"
+          << "subsection Melt\n  set Density = " << num(melt.rho) << "\nend\n"
+          << "subsection Heat\n  set Enabled = true\n"
+          << "  set Initial melt temperature = " << num(melt_celsius) << "\n"
+          << "  set Conductivity table = 0:" << num(melt.k) << "\n"
+          << "  set Specific heat table = 0:" << num(melt.c) << "\n"
+          << "  subsection Thermal wall\n    set Type = " << wall_type << "\n"
+          << "    set Temperature = " << num(wall_celsius) << "\n  end\n"
+          << "end\n"
+          << "subsection Solidification\n  set Enabled = false\nend\n"
+          << "subsection Coupling\n  set Sub-steps = " << sub_steps << "\n"
+          << "  set Interfacial heat transfer coefficient = " << htc << "\n"
+          << "  set Scheme = " << scheme << "\n"
+          << "  set Tolerance = 0.001\n  set Max iterations = 50\n"
+          << "end\n"
+          << "subsection Mould\n  set Enabled = true\n"
+          << "  set Cavity boundaries = top\n"
+          << "  set Initial temperature = " << num(mould_celsius) << "\n"
+          << "  subsection Mesh\n    set Source = block\n"
+          << "    set Block size = " << num(W) << ", " << num(D) << "\n"
+          << "    set Block cells = " << cells_x << ", " << cells_y << "\n"
+          << "    set Material boxes = " << material_boxes << "\n  end\n"
+          << mould_materials << mould_boundaries
+          << "  subsection Linear solver\n    set Tolerance = 1e-13\n  end\n"
+          << "end\n";
+        return t.str();
+      }
+    };
+
+    /// Prm text of one user mould material section.
+    std::string
+    material_section(const unsigned i, const std::string &name, const Body &b)
+    {
+      std::ostringstream t;
+      t << "  subsection Material " << i << "\n    set Name = " << name
+        << "\n    set Density = " << num(b.rho)
+        << "\n    set Thermal conductivity = " << num(b.k)
+        << "\n    set Specific heat = " << num(b.c) << "\n  end\n";
+      return t.str();
+    }
+
+    /**
+     * Steady composite wall (DESIGN.md §3): an SPH melt slab of thickness
+     * L1 between a fixed-temperature lid (SPH wall particles outside the
+     * mould, which must stay the heat settings' fixed walls) and an FEM
+     * block of thickness L2 held at T2 at its bottom. In steady state the
+     * flux is q = (T1 - T2)/(L1/k1 + 1/h + L2/k2) and the mould surface is at
+     * T2 + q L2/k2.
+     */
+    std::vector<VerificationCheck>
+    composite_wall(const std::string &name,
+                   const Body        &mould_body,
+                   const double       htc,
+                   const double       dp,
+                   const double       melt_height,
+                   const double       mould_depth,
+                   const unsigned int mould_cells,
+                   const unsigned int sub_steps,
+                   const double       end_time)
+    {
+      const double T1 = 700., T2 = 100.;
+      SlabOnBlock  c;
+      c.dp          = dp;
+      c.width       = 8 * dp;
+      c.melt_height = melt_height;
+      c.depth       = mould_depth;
+      c.cells_y     = mould_cells;
+      c.sub_steps   = sub_steps;
+      // Start between the two ends: the transient is the slab's slowest
+      // mode whatever the start, but a start near the answer shortens it.
+      c.melt_celsius  = 0.5 * (T1 + T2);
+      c.mould_celsius = 0.5 * (T1 + T2);
+      c.htc           = std::isinf(htc) ? std::string("inf") : num(htc);
+      c.solid_above   = "; 0," + num(mould_depth + melt_height) + " : " +
+                      num(c.width) + "," +
+                      num(mould_depth + melt_height + 3 * dp);
+      c.wall_type       = "FixedTemperature";
+      c.wall_celsius    = T1;
+      c.mould_materials = "  subsection Materials\n    set Assignment = "
+                          "mould: block\n  end\n" +
+                          material_section(1, "block", mould_body);
+      c.mould_boundaries = "  subsection Boundary 1\n    set Name = bottom\n"
+                           "    set Type = temperature\n"
+                           "    set Temperature = " +
+                           num(T2) + "\n  end\n";
+      CoupledScene scene(name, c.text(name));
+
+      const double R1 = melt_height / c.melt.k;
+      const double Rh = std::isinf(htc) ? 0. : 1. / htc;
+      const double R2 = mould_depth / mould_body.k;
+      const double q_ref  = (T1 - T2) / (R1 + Rh + R2);
+      const double Ti_ref = T2 + q_ref * R2;
+      const double area   = scene.interface_area();
+
+      std::vector<double> history;
+      while (scene.coupler->time() < end_time)
+        {
+          scene.coupler->step();
+          history.push_back(scene.mould_surface_temperature() - 273.15);
+        }
+      const double Ti = history.back();
+      // Steadiness: the change over the last tenth of the run.
+      const double drift =
+        std::abs(Ti - history[history.size() - 1 - history.size() / 10]);
+      const double q = scene.coupler->last_interface_heat_rate() / area;
+      // The lid is 3 layers of W/dp particles, all outside the mould.
+      const double n_lid = 3. * std::round(c.width / dp);
+
+      std::vector<VerificationCheck> rows;
+      rows.push_back(measured_check(
+        name,
+        "wall particles outside the mould kept as fixed walls [-]",
+        static_cast<double>(scene.coupler->n_other_wall_particles()),
+        n_lid,
+        std::abs(scene.coupler->n_other_wall_particles() - n_lid),
+        0.));
+      rows.push_back(measured_check(
+        name,
+        "steady interface temperature [°C] at t = " +
+          num(std::round(scene.coupler->time() * 100) / 100) +
+          " s (error / (T1 - T2))",
+        Ti,
+        Ti_ref,
+        std::abs(Ti - Ti_ref) / (T1 - T2),
+        0.01));
+      rows.push_back(relative_check(name,
+                                    "steady interface heat flux [W/m^2]",
+                                    q,
+                                    q_ref,
+                                    0.02));
+      rows.push_back(measured_check(
+        name,
+        "steadiness: interface temperature change over the last tenth "
+        "of the run / (T1 - T2)",
+        drift,
+        0.,
+        drift / (T1 - T2),
+        1e-3));
+      rows.push_back(measured_check(
+        name,
+        "energy ledger, worst coupling step [-]",
+        scene.coupler->ledger().max_step_relative_error(),
+        0.,
+        scene.coupler->ledger().max_step_relative_error(),
+        1e-10));
+      return rows;
+    }
+
+    /**
+     * Filling an empty cavity: an inlet pours A356 into an open-top box
+     * cavity of a generated H13 block; flow, heat and coupling together.
+     * The ledger must close every coupling step; the interface points the
+     * melt never came near must get no heat at all (wetting), and the mould
+     * surface far from every heated point must stay at its initial
+     * temperature.
+     */
+    std::vector<VerificationCheck>
+    filling(const std::string &name,
+            const double       dp,
+            const unsigned int cells_per_mm,
+            const unsigned int sub_steps,
+            const double       end_time)
+    {
+      // Block 50 x 30 mm, cavity 30 x 20 mm open at the top; the SPH
+      // container matches the cavity, its side walls rise 15 mm above the
+      // block (those are no mould: adiabatic walls of the heat module). The
+      // inlet pours gently from 10 mm above the bottom, so that the melt
+      // spreads over the bottom without climbing the side walls.
+      const double       T_mould = 200., T_melt = 700.;
+      std::ostringstream t;
+      t << "set Dimension = 2\nset Case name = " << name << "\n"
+        << "subsection Geometry\n"
+        << "  set Particle spacing = " << num(dp) << "\n"
+        << "  set Container boxes = 0.01,0.01 : 0.04,0.045\n"
+        << "  set Open top = true\n"
+        << "  set Domain = 0.005,0.005 : 0.045,0.046\n"
+        << "end\n"
+        << "subsection Inflow\n  set Inlets = 0.02,0.02 : 0,-1 : 0.002\n"
+        << "  set Speed table = 0:0.3\nend\n"
+        << "subsection Flow\n  set Enabled = true\nend\n"
+        << "subsection Melt\n  set Density = 2400\nend\n"
+        << "subsection Heat\n  set Enabled = true\n"
+        << "  set Initial melt temperature = " << num(T_melt) << "\n"
+        << "  set Conductivity table = 0:90\n"
+        << "  set Specific heat table = 0:1100\n"
+        << "  subsection Thermal wall\n    set Type = Adiabatic\n  end\n"
+        << "end\n"
+        << "subsection Solidification\n  set Enabled = false\nend\n"
+        << "subsection Coupling\n  set Sub-steps = " << sub_steps << "\n"
+        << "  set Interfacial heat transfer coefficient = 5000\nend\n"
+        << "subsection Mould\n  set Enabled = true\n"
+        << "  set Cavity boundaries = cavity\n"
+        << "  set Initial temperature = " << num(T_mould) << "\n"
+        << "  subsection Mesh\n    set Source = block\n"
+        << "    set Block size = 0.05, 0.03\n"
+        << "    set Block cells = " << 50 * cells_per_mm << ", "
+        << 30 * cells_per_mm << "\n"
+        << "    set Cavity = 0.01, 0.01, 0.04, 0.03\n  end\n"
+        << "  subsection Materials\n    set Assignment = mould: h13_steel\n  end\n"
+        // The ledger checks the FEM to its solver tolerances: the library
+        // H13's c_p(T) needs the Picard loop converged well below the
+        // default 1e-6 K, or the stored energy lags the deposited heat by
+        // ~1e-6 relative.
+        << "  subsection Time integration\n    set Nonlinear tolerance = 1e-10\n"
+        << "  end\n"
+        << "  subsection Linear solver\n    set Tolerance = 1e-13\n  end\n"
+        << "end\n";
+      CoupledScene scene(name, t.str());
+
+      const auto &points = scene.mould->interface_points();
+      const double h      = scene.simulation->smoothing_length();
+      // A wall particle deposits into its nearest interface point and sits
+      // at most ~2.5 dp behind the surface; it takes heat only from melt
+      // within 2h. So melt farther than 2h + 3 dp plus the point spacing
+      // from a point can never heat it.
+      const double spacing = 1e-3 / cells_per_mm;
+      const double reach   = 2 * h + 3 * dp + spacing;
+      std::vector<double> closest(points.size(),
+                                  std::numeric_limits<double>::infinity());
+      double worst_step = 0.;
+      while (scene.coupler->time() < end_time)
+        {
+          scene.coupler->step();
+          worst_step = std::max(worst_step,
+                                scene.coupler->ledger().max_step_relative_error());
+          const auto &p = scene.simulation->particles();
+          if (std::getenv("SPHCAST_DEBUG")) {
+            double xmin=1, xmax=-1, ymin=1, ymax=-1; unsigned nf=0;
+            for (std::size_t i = 0; i < p.n_particles(); ++i)
+              if (p.kind[i] != sph::ParticleKind::wall) { ++nf;
+                xmin=std::min(xmin,p.position[i][0]); xmax=std::max(xmax,p.position[i][0]);
+                ymin=std::min(ymin,p.position[i][1]); ymax=std::max(ymax,p.position[i][1]);}
+            std::cerr << scene.coupler->time() << " n=" << nf << " x " << xmin << ".." << xmax << " y " << ymin << ".." << ymax
+                      << " led=" << scene.coupler->ledger().max_step_relative_error() << " Q=" << scene.coupler->interface_heat() << " dEm=" << scene.coupler->ledger().melt_energy_change() << " dEmo=" << scene.coupler->ledger().mould_energy_change() << " out=" << scene.coupler->ledger().outer_heat_loss() << "\n";
+          }
+          for (std::size_t q = 0; q < points.size(); ++q)
+            for (std::size_t i = 0; i < p.n_particles(); ++i)
+              if (p.kind[i] != sph::ParticleKind::wall)
+                {
+                  const double dx = p.position[i][0] - points[q][0];
+                  const double dy = p.position[i][1] - points[q][1];
+                  closest[q] =
+                    std::min(closest[q], std::sqrt(dx * dx + dy * dy));
+                }
+        }
+      const auto &heat = scene.coupler->interface_heat_by_point();
+      const auto  T    = scene.mould->interface_temperatures();
+      double      dry_heat = 0., wet_rise = 0., wet_weight = 0.;
+      unsigned    n_dry = 0, n_far = 0;
+      for (std::size_t q = 0; q < points.size(); ++q)
+        if (closest[q] > reach)
+          {
+            ++n_dry;
+            dry_heat = std::max(dry_heat, std::abs(heat[q]));
+          }
+        else if (heat[q] > 0.)
+          {
+            wet_rise += heat[q] * (T[q] - 273.15 - T_mould);
+            wet_weight += heat[q];
+          }
+      // Far: 5 mm (about 6 sqrt(alpha t) of H13 at 0.1 s) from every
+      // point that got heat.
+      double far_change = 0.;
+      for (std::size_t q = 0; q < points.size(); ++q)
+        {
+          double d_min = std::numeric_limits<double>::infinity();
+          for (std::size_t r = 0; r < points.size(); ++r)
+            if (heat[r] != 0.)
+              d_min = std::min(d_min,
+                               std::hypot(points[q][0] - points[r][0],
+                                          points[q][1] - points[r][1]));
+          if (d_min > 5e-3)
+            {
+              ++n_far;
+              far_change =
+                std::max(far_change, std::abs(T[q] - 273.15 - T_mould));
+            }
+        }
+      wet_rise = wet_weight > 0. ? wet_rise / wet_weight : 0.;
+
+      std::vector<VerificationCheck> rows;
+      rows.push_back(measured_check(name,
+                                    "energy ledger, worst coupling step over " +
+                                      num(scene.coupler->ledger().n_steps()) +
+                                      " steps [-]",
+                                    worst_step,
+                                    0.,
+                                    worst_step,
+                                    1e-10));
+      rows.push_back(measured_check(
+        name,
+        "heat into the " + num(n_dry) + " of " + num(points.size()) +
+          " interface points the melt never reached [J/m] (must be 0)",
+        dry_heat,
+        0.,
+        n_dry > 0 ? dry_heat : 1.,
+        0.));
+      rows.push_back(measured_check(
+        name,
+        "mould surface temperature change at the " + num(n_far) +
+          " points 5 mm from any heated one [K]",
+        far_change,
+        0.,
+        n_far > 0 ? far_change : 1.,
+        0.01));
+      // Wetted points heat up by the contact temperature's share: with h =
+      // 5000 the surface rises by tens of K in 0.1 s; 10 K shows the heat
+      // went where the melt is.
+      rows.push_back(measured_check(
+        name,
+        "heat-weighted surface temperature rise under the melt [K] "
+        "(must exceed 10)",
+        wet_rise,
+        10.,
+        wet_rise > 10. ? 0. : 1.,
+        0.));
+      return rows;
+    }
+
+    /// Result of one run of the chill scene.
+    struct ChillRun
+    {
+      double osc_copper = 0., osc_sand = 0.;
+      double T_copper = 0., T_sand = 0.;
+      double ledger = 0.;
+      unsigned int unconverged = 0, max_iterations = 0, steps = 0;
+      double mean_iterations = 0.;
+      double wall_s = 0.;
+    };
+
+    /**
+     * A356 melt at rest on a mould whose top is a copper chill (k = 390,
+     * left half) beside silica sand (k = 0.6, right half), through
+     * h = 1e5 W/(m^2 K): run to @p end_time with K = @p sub_steps and the
+     * coupling @p scheme, return the oscillation of the mean mould surface
+     * temperature over each part.
+     */
+    ChillRun
+    chill_run(const std::string &name,
+              const std::string &scheme,
+              const double       dp,
+              const unsigned int cells_y,
+              const unsigned int sub_steps,
+              const double       end_time)
+    {
+      const auto   t0 = std::chrono::steady_clock::now();
+      SlabOnBlock  c;
+      c.dp          = dp;
+      c.width       = 16 * dp;
+      c.melt_height = 0.02;
+      c.depth       = 0.01;
+      c.cells_x     = 16;
+      c.cells_y     = cells_y;
+      c.sub_steps   = sub_steps;
+      c.htc         = "1e5";
+      c.scheme      = scheme;
+      c.mould_celsius  = 20.;
+      c.material_boxes = "chill: 0, 0, " + num(8 * dp) + ", 0.01";
+      c.mould_materials =
+        "  subsection Materials\n    set Assignment = mould: sand_0.6, "
+        "chill: copper_chill\n  end\n" +
+        material_section(1, "sand_0.6", Body{0.6, 1600., 900., 20.}) +
+        material_section(2, "copper_chill", Body{390., 8900., 385., 20.});
+      CoupledScene scene(name, c.text(name));
+      const double half = 8 * dp;
+      std::vector<double> Tc, Ts;
+      ChillRun            r;
+      unsigned long       iterations = 0;
+      while (scene.coupler->time() < end_time)
+        {
+          scene.coupler->step();
+          Tc.push_back(scene.mould_surface_temperature(
+            [&](const std::array<double, 2> &x) { return x[0] < half; }));
+          Ts.push_back(scene.mould_surface_temperature(
+            [&](const std::array<double, 2> &x) { return x[0] > half; }));
+          iterations += scene.coupler->last_iterations();
+          r.max_iterations =
+            std::max(r.max_iterations, scene.coupler->last_iterations());
+          if (!std::isfinite(Tc.back()) || !std::isfinite(Ts.back()) ||
+              std::abs(Ts.back()) > 1e5)
+            break;
+        }
+      r.steps           = Tc.size();
+      r.osc_copper      = oscillation(Tc);
+      r.osc_sand        = oscillation(Ts);
+      r.T_copper        = Tc.back() - 273.15;
+      r.T_sand          = Ts.back() - 273.15;
+      r.ledger          = scene.coupler->ledger().max_step_relative_error();
+      r.unconverged     = scene.coupler->n_unconverged_steps();
+      r.mean_iterations = static_cast<double>(iterations) / r.steps;
+      r.wall_s = std::chrono::duration<double>(
+                   std::chrono::steady_clock::now() - t0)
+                   .count();
+      return r;
+    }
+
     const Body a356_liquid{90., 2400., 1100., 700.};
     const Body h13_die{27., 7800., 460., 200.};
     // DESIGN.md §4 sand at 20 °C, held constant for the analytic solution.
@@ -326,6 +798,46 @@ namespace sphcast
                             quick ? 160 : 320,
                             quick ? 5 : 10,
                             1.0);
+       }});
+    cases.push_back(
+      {"coupled_composite_wall_a356_h13",
+       "Steady composite wall: SPH A356 slab under a fixed-temperature lid "
+       "on an FEM H13 block held at its bottom (series resistances)",
+       [](const bool quick) {
+         return composite_wall("coupled_composite_wall_a356_h13",
+                               h13_die,
+                               std::numeric_limits<double>::infinity(),
+                               quick ? 1e-3 : 5e-4,
+                               0.01,
+                               0.004,
+                               quick ? 20 : 40,
+                               quick ? 5 : 10,
+                               quick ? 20. : 20.);
+       }});
+    cases.push_back(
+      {"coupled_filling_a356_h13",
+       "An inlet fills an empty H13 cavity with A356 (flow, heat, "
+       "coupling): ledger every step, no heat where the melt is not",
+       [](const bool quick) {
+         return filling("coupled_filling_a356_h13",
+                        quick ? 1e-3 : 5e-4,
+                        quick ? 1 : 2,
+                        10,
+                        0.06);
+       }});
+    cases.push_back(
+      {"zz_chill_sweep",
+       "sweep",
+       [](const bool quick) {
+         std::vector<VerificationCheck> rows;
+         for (const unsigned K : {5u, 20u, 50u, 100u, 200u, 500u})
+           for (const std::string scheme : {"Explicit", "Implicit"})
+             {
+               const ChillRun r = chill_run("zz", scheme, quick ? 5e-4 : 2.5e-4, 50, K, 3.0);
+               rows.push_back(measured_check("zz", scheme + " K=" + num(K) + " osc_cu T_cu=" + num(r.T_copper) + " it=" + num(r.mean_iterations) + " wall=" + num(r.wall_s), r.osc_copper, 0, 0, 1));
+               rows.push_back(measured_check("zz", scheme + " K=" + num(K) + " osc_sand T_sand=" + num(r.T_sand) + " unconv=" + num(r.unconverged) + " steps=" + num(r.steps), r.osc_sand, 0, 0, 1));
+             }
+         return rows;
        }});
     return cases;
   }

@@ -12,10 +12,15 @@ namespace sphcast
       /// Relative imbalance; scaled by the larger exchange, since either
       /// side alone may be nearly zero (a mould that only conducts outwards).
       double
-      imbalance(const double d_melt, const double d_mould, const double q_out)
+      imbalance(const double d_melt,
+                const double d_mould,
+                const double q_out,
+                const double exchanged = 0.)
       {
-        const double scale =
-          std::max({std::abs(d_melt), std::abs(d_mould), std::abs(q_out)});
+        const double scale = std::max({std::abs(d_melt),
+                                       std::abs(d_mould),
+                                       std::abs(q_out),
+                                       std::abs(exchanged)});
         if (scale == 0.)
           return 0.;
         return std::abs(d_melt + d_mould + q_out) / scale;
@@ -37,9 +42,11 @@ namespace sphcast
     double
     EnergyLedger::record(const double melt_change,
                          const double mould_change,
-                         const double outer_heat_loss)
+                         const double outer_heat_loss,
+                         const double exchanged)
     {
-      const double e = imbalance(melt_change, mould_change, outer_heat_loss);
+      const double e =
+        imbalance(melt_change, mould_change, outer_heat_loss, exchanged);
       melt_total += melt_change;
       mould_total += mould_change;
       total_outer_loss += outer_heat_loss;

@@ -1,5 +1,8 @@
 #include <sphcast/coupling/melt_mould_coupling.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -10,10 +13,11 @@ namespace sphcast
   {
     template <int dim>
     MeltMouldCoupling<dim>::MeltMouldCoupling(
-      sph::Simulation<dim>                    &simulation,
-      std::shared_ptr<const sph::HeatPhysicsModule<dim>> heat_module,
-      fem::MouldSolver<dim>                   &mould_solver,
-      const CouplingSettings                  &coupling_settings)
+      sph::Simulation<dim>                        &simulation,
+      std::shared_ptr<sph::HeatPhysicsModule<dim>> heat_module,
+      fem::MouldSolver<dim>                       &mould_solver,
+      const CouplingSettings                      &coupling_settings,
+      const fem::MouldSettings                    *mould_settings)
       : sim(simulation)
       , thermal(std::move(heat_module))
       , mould(mould_solver)
@@ -21,66 +25,165 @@ namespace sphcast
     {
       if (settings.sph_steps_per_coupling_step == 0)
         throw std::invalid_argument("MeltMouldCoupling: K must be >= 1");
-      const sph::Particles<dim> &p = sim.particles();
+      if (settings.other_wall_material == settings.mould_material)
+        throw std::invalid_argument("MeltMouldCoupling: the material of "
+                                    "other walls must differ from the "
+                                    "mould's");
+      const bool implicit =
+        settings.scheme == CouplingScheme::implicit_fixed_point;
+      if (implicit)
+        {
+          const sph::SceneSettings &scene = sim.settings();
+          if (scene.flow_enabled || !scene.inlets.empty() ||
+              !scene.outlets.empty() || !scene.pistons.empty())
+            throw std::invalid_argument(
+              "MeltMouldCoupling: the implicit scheme needs a scene at rest "
+              "(Flow/Enabled = false, no inlets, outlets or pistons): its "
+              "trial passes rerun the sub-steps on copies of the thermal "
+              "state, and the flow solver cannot be rolled back");
+          if (mould_settings == nullptr)
+            throw std::invalid_argument(
+              "MeltMouldCoupling: the implicit scheme needs the mould "
+              "settings for its trial solver");
+          if (mould_settings->adaptive_refinement)
+            throw std::invalid_argument(
+              "MeltMouldCoupling: the implicit scheme needs a fixed mould "
+              "mesh (its trial solver mirrors the mould node by node)");
+          if (!(settings.relaxation > 0. && settings.relaxation <= 1.) ||
+              settings.max_iterations == 0 || !(settings.tolerance > 0.))
+            throw std::invalid_argument(
+              "MeltMouldCoupling: relaxation in (0, 1], at least one "
+              "iteration and a positive tolerance");
+        }
+
+      sph::Particles<dim> &p = sim.particles();
       for (std::size_t i = 0; i < p.n_particles(); ++i)
         if (p.kind[i] == sph::ParticleKind::wall &&
-            p.material[i] == settings.mould_material)
-          {
-            if (thermal->solver().role(p, i) != sph::ThermalRole::adiabatic)
-              throw std::logic_error(
-                "MeltMouldCoupling: the thermal solver must treat the mould "
-                "wall material as adiabatic; the coupling is its only path");
-            wall_ids.push_back(p.id[i]);
-          }
-      if (wall_ids.empty())
-        throw std::logic_error("MeltMouldCoupling: the scene has no mould "
-                               "wall particles");
-
-      // The mould is static: sample points and the interface point each
-      // wall particle deposits into are found once.
-      std::uint64_t max_id = 0;
-      for (const auto id : wall_ids)
-        max_id = std::max(max_id, id);
-      sample_of_id.assign(max_id + 1, -1);
-      std::vector<std::array<double, dim>> samples(wall_ids.size());
-      for (std::size_t i = 0, s = 0; i < p.n_particles(); ++i)
-        if (p.kind[i] == sph::ParticleKind::wall &&
-            p.material[i] == settings.mould_material)
-          {
-            for (int d = 0; d < dim; ++d)
-              samples[s][d] = p.position[i][d];
-            sample_of_id[p.id[i]] = static_cast<long>(s);
-            ++s;
-          }
-      mould.set_sample_points(samples);
+            p.material[i] == settings.mould_material &&
+            thermal->solver().role(p, i) != sph::ThermalRole::adiabatic)
+          throw std::logic_error(
+            "MeltMouldCoupling: the thermal solver must treat the mould "
+            "wall material as adiabatic; the coupling is its only path");
 
       const auto &points  = mould.interface_points();
       const auto &normals = mould.interface_normals();
       if (points.empty())
         throw std::logic_error("MeltMouldCoupling: the mould has no "
                                "interface points");
-      interface_point_of_sample.resize(samples.size());
-      normal_of_sample.resize(samples.size());
-      for (std::size_t s = 0; s < samples.size(); ++s)
+      auto nearest_point = [&](const sph::Vec<dim> &x, double &d2_best) {
+        d2_best           = std::numeric_limits<double>::infinity();
+        unsigned int best = 0;
+        for (unsigned int q = 0; q < points.size(); ++q)
+          {
+            double d2 = 0.;
+            for (int d = 0; d < dim; ++d)
+              d2 += (points[q][d] - x[d]) * (points[q][d] - x[d]);
+            if (d2 < d2_best)
+              {
+                d2_best = d2;
+                best    = q;
+              }
+          }
+        return best;
+      };
+
+      // Which walls are the mould. A wall particle behind the surface at
+      // its nearest interface point and within reach of it lies in the
+      // mould (or a fraction of a spacing outside its mesh, at a corner).
+      // The reach allows for the lateral offset to the nearest face
+      // quadrature point: half the largest gap between neighbouring points.
+      const double dp = sim.particle_spacing();
+      double       half_gap = 0.;
+      for (unsigned int q = 0; q < points.size(); ++q)
         {
-          double       best = std::numeric_limits<double>::infinity();
-          unsigned int arg  = 0;
-          for (unsigned int q = 0; q < points.size(); ++q)
-            {
-              double d2 = 0.;
-              for (int d = 0; d < dim; ++d)
-                d2 += (points[q][d] - samples[s][d]) *
-                      (points[q][d] - samples[s][d]);
-              if (d2 < best)
-                {
-                  best = d2;
-                  arg  = q;
-                }
-            }
-          interface_point_of_sample[s] = arg;
-          for (int d = 0; d < dim; ++d)
-            normal_of_sample[s][d] = normals[arg][d];
+          double d2_min = std::numeric_limits<double>::infinity();
+          for (unsigned int r = 0; r < points.size(); ++r)
+            if (r != q)
+              {
+                double d2 = 0.;
+                for (int d = 0; d < dim; ++d)
+                  d2 += (points[q][d] - points[r][d]) *
+                        (points[q][d] - points[r][d]);
+                d2_min = std::min(d2_min, d2);
+              }
+          if (std::isfinite(d2_min))
+            half_gap = std::max(half_gap, 0.5 * std::sqrt(d2_min));
         }
+      const double reach = 2. * sim.smoothing_length() + dp + half_gap;
+
+      std::vector<std::array<double, dim>> samples;
+      std::uint64_t                        max_id = 0;
+      for (std::size_t i = 0; i < p.n_particles(); ++i)
+        if (p.kind[i] == sph::ParticleKind::wall &&
+            p.material[i] == settings.mould_material)
+          {
+            double             d2 = 0.;
+            const unsigned int q  = nearest_point(p.position[i], d2);
+            double             in_front = 0.;
+            for (int d = 0; d < dim; ++d)
+              in_front += (p.position[i][d] - points[q][d]) * normals[q][d];
+            if (in_front < 0.5 * dp && std::sqrt(d2) <= reach)
+              {
+                wall_ids.push_back(p.id[i]);
+                max_id = std::max(max_id, p.id[i]);
+                std::array<double, dim> x;
+                for (int d = 0; d < dim; ++d)
+                  x[d] = p.position[i][d];
+                samples.push_back(x);
+                interface_point_of_sample.push_back(q);
+                sph::Vec<dim> n;
+                for (int d = 0; d < dim; ++d)
+                  n[d] = normals[q][d];
+                normal_of_sample.push_back(n);
+              }
+            else
+              {
+                p.material[i] = settings.other_wall_material;
+                ++n_other_walls;
+              }
+          }
+      if (wall_ids.empty())
+        throw std::logic_error("MeltMouldCoupling: the scene has no mould "
+                               "wall particles");
+      sample_of_id.assign(max_id + 1, -1);
+      for (std::size_t s = 0; s < wall_ids.size(); ++s)
+        sample_of_id[wall_ids[s]] = static_cast<long>(s);
+
+      if (n_other_walls > 0)
+        {
+          // The walls outside the mould do what the heat settings say
+          // (their temperature was set when the thermal solver started).
+          const sph::ThermalWallSettings &w = thermal->solver().settings().wall;
+          thermal->solver().set_wall_type(settings.other_wall_material,
+                                          w.type,
+                                          w.heat_transfer_coefficient);
+          // Conducting walls now carry enthalpy that the ledger must count.
+          thermal->solver().restart_ledger(p);
+        }
+
+      if (implicit)
+        {
+          trial_mould =
+            std::make_unique<fem::MouldSolver<dim>>(*mould_settings,
+                                                    MPI_COMM_SELF);
+          // The support points, as set_temperature() will ask for them.
+          trial_mould->set_temperature([&](const std::array<double, dim> &x) {
+            if (node_index.emplace(x, node_points.size()).second)
+              node_points.push_back(x);
+            return 0.;
+          });
+          trial_mould->set_sample_points(samples);
+          if (trial_mould->interface_points().size() != points.size())
+            throw std::logic_error("MeltMouldCoupling: the trial mould "
+                                   "differs from the mould");
+          // The real mould is sampled at the wall particles and at the
+          // support points in one evaluation.
+          std::vector<std::array<double, dim>> all = samples;
+          all.insert(all.end(), node_points.begin(), node_points.end());
+          mould.set_sample_points(all);
+        }
+      else
+        mould.set_sample_points(samples);
 
       exchange_module = std::make_shared<MouldWallExchange<dim>>(
         thermal,
@@ -91,10 +194,15 @@ namespace sphcast
         settings.heat_transfer_coefficient);
       sim.add_module(exchange_module);
 
-      send_mould_state(mould.sample_temperatures(),
-                       mould.sample_conductivities());
+      heat_by_point.assign(points.size(), 0.);
+      std::vector<double> T, k, T_nodes;
+      sample_mould(T, k, T_nodes);
+      send_mould_state(p, T, k);
       energy.start(melt_energy(), mould.stored_energy());
     }
+
+    template <int dim>
+    MeltMouldCoupling<dim>::~MeltMouldCoupling() = default;
 
     template <int dim>
     double
@@ -113,11 +221,25 @@ namespace sphcast
 
     template <int dim>
     void
-    MeltMouldCoupling<dim>::send_mould_state(const std::vector<double> &T,
+    MeltMouldCoupling<dim>::sample_mould(std::vector<double> &T,
+                                         std::vector<double> &k,
+                                         std::vector<double> &T_nodes) const
+    {
+      T                   = mould.sample_temperatures();
+      k                   = mould.sample_conductivities();
+      const std::size_t n = wall_ids.size();
+      T_nodes.assign(T.begin() + n, T.end());
+      T.resize(n);
+      k.resize(n);
+    }
+
+    template <int dim>
+    void
+    MeltMouldCoupling<dim>::send_mould_state(sph::Particles<dim>       &p,
+                                             const std::vector<double> &T,
                                              const std::vector<double> &k)
     {
-      sph::Particles<dim> &p = sim.particles();
-      std::vector<double>  k_of_particle(p.n_particles(), 0.);
+      std::vector<double>        k_of_particle(p.n_particles(), 0.);
       std::vector<sph::Vec<dim>> n_of_particle(p.n_particles());
       for (std::size_t i = 0; i < p.n_particles(); ++i)
         {
@@ -136,11 +258,11 @@ namespace sphcast
 
     template <int dim>
     std::vector<double>
-    MeltMouldCoupling<dim>::collect_interface_heat() const
+    MeltMouldCoupling<dim>::collect_interface_heat(
+      const sph::Particles<dim> &p) const
     {
-      const sph::Particles<dim> &p    = sim.particles();
-      const auto                &heat = exchange_module->accumulated_heat();
-      std::vector<double>        q(mould.interface_points().size(), 0.);
+      const auto         &heat = exchange_module->accumulated_heat();
+      std::vector<double> q(mould.interface_points().size(), 0.);
       for (std::size_t i = 0; i < p.n_particles(); ++i)
         {
           if (p.id[i] >= sample_of_id.size())
@@ -156,12 +278,136 @@ namespace sphcast
     double
     MeltMouldCoupling<dim>::step()
     {
+      std::vector<double> T, k, T_nodes;
+      sample_mould(T, k, T_nodes);
+      if (settings.scheme == CouplingScheme::explicit_staggered)
+        return advance_with(T, k);
+
+      // Fixed point T_seen = T_mould^{n+1}(Q(T_seen)) with Aitken's
+      // dynamic relaxation (Irons & Tuck 1969; Kuettler & Wall 2008): the
+      // map's slope is about -G Dt / C (interface conductance over the heat
+      // capacity of the mould layer the wall particles sample), below -1
+      // exactly where the explicit scheme oscillates, so plain iteration
+      // would diverge there; Aitken estimates the slope from two residuals.
+      // The conductivities stay those of t^n (the lag is harmless: k(T)
+      // varies slowly against the interface temperature's swing).
+      std::vector<double> T_seen = T, r_old, r(T.size());
+      double              omega  = settings.relaxation;
+      last_iteration_count       = 0;
+      bool converged             = false;
+      for (unsigned int it = 0; it < settings.max_iterations; ++it)
+        {
+          const std::vector<double> T_new = trial_pass(T_seen, k, T_nodes);
+          ++last_iteration_count;
+          double r_max = 0.;
+          for (std::size_t s = 0; s < r.size(); ++s)
+            {
+              r[s]  = T_new[s] - T_seen[s];
+              r_max = std::max(r_max, std::abs(r[s]));
+            }
+          last_fixed_point_residual = r_max;
+          if (!std::isfinite(r_max))
+            throw std::runtime_error("MeltMouldCoupling: implicit "
+                                     "iterations diverged");
+          if (r_max <= settings.tolerance)
+            {
+              converged = true;
+              break;
+            }
+          if (!r_old.empty())
+            {
+              double num = 0., den = 0.;
+              for (std::size_t s = 0; s < r.size(); ++s)
+                {
+                  const double dr = r[s] - r_old[s];
+                  num += r_old[s] * dr;
+                  den += dr * dr;
+                }
+              if (den > 0.)
+                omega = -omega * num / den;
+              // Keep it an under-relaxation: the slope is negative, so the
+              // optimal factor 1/(1 - slope) lies in (0, 1].
+              omega = std::min(1., std::max(1e-4, omega));
+            }
+          for (std::size_t s = 0; s < r.size(); ++s)
+            T_seen[s] += omega * r[s];
+          r_old = r;
+        }
+      if (!converged)
+        ++unconverged_steps;
+      return advance_with(T_seen, k);
+    }
+
+    template <int dim>
+    std::vector<double>
+    MeltMouldCoupling<dim>::trial_pass(const std::vector<double> &T_seen,
+                                       const std::vector<double> &k_seen,
+                                       const std::vector<double> &T_nodes)
+    {
+      // A scene at rest: the particles stay where they are and in the same
+      // order, so the simulation's cell list serves the copies, and the
+      // step sizes follow from the same rule as Simulation's (the thermal
+      // limit and the scene's maximum step; nothing else limits a scene
+      // without flow).
+      sph::Particles<dim>     tp = sim.particles();
+      sph::ThermalSolver<dim> ts = thermal->solver();
+      // The exchange's per-particle arrays follow the particle order, which
+      // the copy shares; the real pass sets them again.
+      send_mould_state(tp, T_seen, k_seen);
+      exchange_module->reset_accumulated_heat();
+
+      const sph::CellList<dim>  &cells = sim.cell_list();
+      const sph::SceneSettings &scene = sim.settings();
+      double                    t     = sim.time();
+      double                    Dt    = 0.;
+      unsigned long             n     = sim.n_steps();
+      for (unsigned int k = 0; k < settings.sph_steps_per_coupling_step; ++k)
+        {
+          double dt = scene.max_time_step > 0. ?
+                        scene.max_time_step :
+                        std::numeric_limits<double>::infinity();
+          dt = std::min(dt, ts.time_step_limit(tp));
+          sph::StepContext<dim> ctx{tp,
+                                    cells,
+                                    scene,
+                                    sim.smoothing_length(),
+                                    2. * sim.smoothing_length(),
+                                    sim.particle_spacing(),
+                                    t,
+                                    dt,
+                                    n};
+          ts.compute_rates(tp, cells);
+          exchange_module->compute_rates(ctx);
+          ts.integrate(tp, dt);
+          exchange_module->integrate(ctx);
+          t += dt;
+          Dt += dt;
+          ++n;
+        }
+
+      const std::vector<double> q = collect_interface_heat(tp);
+      trial_mould->set_temperature([&](const std::array<double, dim> &x) {
+        const auto it = node_index.find(x);
+        if (it == node_index.end())
+          throw std::logic_error("MeltMouldCoupling: the trial mould asked "
+                                 "for an unknown support point");
+        return T_nodes[it->second];
+      });
+      trial_mould->set_interface_heat(q);
+      trial_mould->advance(Dt);
+      return trial_mould->sample_temperatures();
+    }
+
+    template <int dim>
+    double
+    MeltMouldCoupling<dim>::advance_with(const std::vector<double> &T_seen,
+                                         const std::vector<double> &k_seen)
+    {
       const double t0             = sim.time();
       const double mould_inflow_0 = mould.boundary_heat_inflow();
       const double mould_energy_0 = mould.stored_energy();
       const sph::ThermalEnergyLedger l0 = thermal->solver().ledger();
-      send_mould_state(mould.sample_temperatures(),
-                       mould.sample_conductivities());
+      send_mould_state(sim.particles(), T_seen, k_seen);
       exchange_module->reset_accumulated_heat();
 
       // The melt's energy change is summed particle by particle
@@ -207,10 +453,13 @@ namespace sphcast
       melt_change -= l1.net_inflow - l0.net_inflow;
       const double to_other_walls = l1.heat_to_walls - l0.heat_to_walls;
 
-      const std::vector<double> q = collect_interface_heat();
+      const std::vector<double> q = collect_interface_heat(p);
       double                    Q = 0.;
-      for (const double v : q)
-        Q += v;
+      for (std::size_t i = 0; i < q.size(); ++i)
+        {
+          Q += q[i];
+          heat_by_point[i] += q[i];
+        }
       mould.set_interface_heat(q);
       mould.advance(dt);
 
@@ -220,9 +469,15 @@ namespace sphcast
       // surface, cooling channels) this step.
       const double outer_loss =
         -((mould.boundary_heat_inflow() - mould_inflow_0) - Q);
+      if (std::getenv("SPHCAST_DEBUG") && Q != 0.)
+        std::fprintf(stderr, "dEmelt=%.17g dEmould=%.17g Q=%.17g out=%.17g walls=%.17g inflow=%.17g\n", melt_change, mould.stored_energy() - mould_energy_0, Q, outer_loss, to_other_walls, l1.net_inflow - l0.net_inflow);
       energy.record(melt_change,
                     mould.stored_energy() - mould_energy_0,
-                    outer_loss + to_other_walls);
+                    outer_loss + to_other_walls,
+                    std::max({std::abs(Q),
+                              std::abs(outer_loss),
+                              std::abs(to_other_walls),
+                              std::abs(l1.net_inflow - l0.net_inflow)}));
       return dt;
     }
 

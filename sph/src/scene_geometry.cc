@@ -91,7 +91,7 @@ namespace sphcast
       for (const auto &s : surfaces_)
         {
           grow(lower_, upper_, s->lower(), s->upper());
-          set_origin(s->lower());
+          set_origin(s->aligned_lattice_origin(dp));
         }
       for (const auto &b : settings.solid_boxes)
         grow(lower_, upper_, to_vec<dim>(b.lower), to_vec<dim>(b.upper));

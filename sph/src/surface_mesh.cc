@@ -471,6 +471,50 @@ namespace sphcast
       return std::abs(v);
     }
 
+    template <int dim>
+    Vec<dim>
+    SurfaceMesh<dim>::aligned_lattice_origin(const double dp) const
+    {
+      const double tol = 1e-7 * norm(upper_ - lower_);
+      Vec<dim>     origin;
+      for (int d = 0; d < dim; ++d)
+        {
+          // Residues (coordinate - lower) mod dp, rounded to the tolerance,
+          // with the facet measure that lies on them.
+          std::map<long long, double> votes;
+          for (const auto &f : facets)
+            {
+              bool normal_to_d = true;
+              for (int v = 1; v < dim; ++v)
+                normal_to_d &= std::abs(f[v][d] - f[0][d]) <= tol;
+              if (!normal_to_d)
+                continue;
+              double measure;
+              if constexpr (dim == 2)
+                measure = norm(f[1] - f[0]);
+              else
+                measure = 0.5 * norm(cross(f[1] - f[0], f[2] - f[0]));
+              double r = std::fmod(f[0][d] - lower_[d], dp);
+              if (r < 0.)
+                r += dp;
+              long long key = std::llround(r / std::max(tol, 1e-300));
+              // Residues near dp are residues near 0.
+              if (dp - r <= tol)
+                key = 0;
+              votes[key] += measure;
+            }
+          double best_key = 0., best = 0.;
+          for (const auto &v : votes)
+            if (v.second > best * (1. + 1e-12))
+              {
+                best     = v.second;
+                best_key = static_cast<double>(v.first);
+              }
+          origin[d] = lower_[d] + best_key * std::max(tol, 1e-300);
+        }
+      return origin;
+    }
+
     template class SurfaceMesh<2>;
     template class SurfaceMesh<3>;
   } // namespace sph

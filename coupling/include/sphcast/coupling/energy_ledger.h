@@ -13,7 +13,8 @@ namespace sphcast
      * and the heat that left the system through outer boundaries; heat that
      * crosses the melt–mould interface must appear on both sides, so
      *
-     *   |dE_melt + dE_mould + Q_out| / max(|dE_melt|, |dE_mould|) ~ 1e-16
+     *   |dE_melt + dE_mould + Q_out| / max(|dE_melt|, |dE_mould|, |Q_out|,
+     *                                        heat moved) ~ 1e-16
      *
      * (Q_out > 0 for heat leaving). The worst step and the whole run are
      * reported in summary.json. Energies in J (per metre of depth in 2D).
@@ -33,10 +34,23 @@ namespace sphcast
        * The changes are passed, not the energies, because the difference of
        * two large sums loses the digits that the ledger is about: a melt
        * holding 1e6 J exchanging 1 J per step would otherwise be checked to
-       * 1e-10 only. Returns the step's relative imbalance.
+       * 1e-10 only.
+       *
+       * The imbalance is relative to the largest energy that moved in the
+       * step: the three changes and @p exchanged, the gross heat that
+       * crossed the interface and the outer boundaries or was poured in
+       * [J] (>= 0). A
+       * steady through-flow (heat in at a lid, through melt and mould, out
+       * at the mould's base) changes neither body's energy, and its net
+       * outer loss is a difference of two large flows; only the heat that
+       * moved gives the ledger a scale there. Returns the step's relative
+       * imbalance.
        */
       double
-      record(double melt_change, double mould_change, double outer_heat_loss);
+      record(double melt_change,
+             double mould_change,
+             double outer_heat_loss,
+             double exchanged = 0.);
 
       /// Largest relative imbalance of any step so far [-].
       double

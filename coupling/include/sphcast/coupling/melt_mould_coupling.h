@@ -7,6 +7,8 @@
 #include <sphcast/sph/simulation.h>
 #include <sphcast/sph/heat_physics_module.h>
 
+#include <array>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -14,6 +16,27 @@ namespace sphcast
 {
   namespace coupling
   {
+    /// How a coupling step closes the melt–mould interface.
+    enum class CouplingScheme
+    {
+      /**
+       * Staggered (explicit): the melt sees the mould temperatures of t^n
+       * for the whole coupling step. One SPH pass and one FEM step per
+       * coupling step; stable while the step is short against the
+       * interface's discrete time scale (docs/verification.md).
+       */
+      explicit_staggered,
+      /**
+       * Implicit (backward Euler in the coupling): fixed-point iterations
+       * with Aitken-accelerated relaxation on the mould temperatures the
+       * melt sees, until they equal the mould's temperatures at t^{n+1}
+       * that the melt's own heat produces. For stiff interfaces (high
+       * IHTC, chills). Trial passes run on copies of the thermal state
+       * (thermal-only scenes at rest) and on a second mould solver.
+       */
+      implicit_fixed_point
+    };
+
     /// The coupling's input (`subsection Coupling`).
     struct CouplingSettings
     {
@@ -24,6 +47,23 @@ namespace sphcast
       sph::TimeTable heat_transfer_coefficient;
       /// Material index of the SPH wall particles that stand for the mould.
       std::uint8_t mould_material = 0;
+      /**
+       * Material index that wall particles of mould_material outside the
+       * mould get (a lid, a riser wall, the container above the mould): they
+       * keep the heat settings' wall type (fixed temperature, IHTC, ...)
+       * instead of becoming mould walls. Must differ from mould_material.
+       */
+      std::uint8_t other_wall_material = 1;
+      /// Explicit (staggered) or implicit (fixed-point) coupling.
+      CouplingScheme scheme = CouplingScheme::explicit_staggered;
+      /// Implicit: initial relaxation factor omega_0 of the fixed point
+      /// (Aitken adapts it from the second iteration on) [-], in (0, 1].
+      double relaxation = 0.5;
+      /// Implicit: iteration limit per coupling step.
+      unsigned int max_iterations = 30;
+      /// Implicit: stop when the largest change of a mould temperature seen
+      /// by the melt is below this [K].
+      double tolerance = 1e-3;
     };
 
     /**
@@ -44,10 +84,11 @@ namespace sphcast
      * Only wall particles with melt neighbours exchange heat, so a cavity
      * that fills from empty heats the mould only where the melt is.
      *
-     * The scheme is staggered (explicit): the melt sees the mould
+     * The explicit (staggered) scheme lets the melt see the mould
      * temperatures of t^n for the whole step, which is stable while Dt is
-     * below the interface's thermal time scale (measured in
-     * docs/verification.md).
+     * below the interface's discrete thermal time scale (measured in
+     * docs/verification.md); the implicit scheme iterates steps 1-4 until
+     * the melt sees the mould temperatures of t^{n+1} (CouplingScheme).
      *
      * The mould is static: the wall particles, their FEM sample points and
      * their interface points are set up once. Serial in MPI for now (the
@@ -58,16 +99,34 @@ namespace sphcast
     {
     public:
       /**
-       * Couple @p simulation (whose wall particles of
-       * settings.mould_material stand for the mould) with @p mould. Adds the
-       * exchange module to the simulation; the thermal solver's module must
-       * already be there, and its wall type for the mould material must be
-       * adiabatic (checked).
+       * Couple @p simulation with @p mould. Adds the exchange module to the
+       * simulation; the thermal solver's module must already be there, and
+       * its wall type for settings.mould_material must be adiabatic
+       * (checked).
+       *
+       * Wall particles of settings.mould_material become mould walls when
+       * they lie in the mould: behind the mould surface at their nearest
+       * interface point (less than dp/2 in front of it) and no farther from
+       * it than the kernel support 2h plus dp plus half the largest gap
+       * between neighbouring interface points. The others (a lid above the
+       * melt, walls beside the mould) are re-tagged to
+       * settings.other_wall_material and given the heat settings' wall type,
+       * so that they act as the thermal walls the input asks for.
+       *
+       * The implicit scheme needs @p mould_settings (the settings @p mould
+       * was built from), for a second solver that runs the trial passes,
+       * and a scene at rest (flow disabled, no inlets or outlets): the SPH
+       * trial passes run on copies of the particles and the thermal solver.
+       * The mould's boundary conditions must not depend on time (the trial
+       * solver's clock runs ahead). std::invalid_argument otherwise.
        */
-      MeltMouldCoupling(sph::Simulation<dim>                     &simulation,
-                        std::shared_ptr<const sph::HeatPhysicsModule<dim>> thermal,
-                        fem::MouldSolver<dim>                    &mould,
-                        const CouplingSettings                   &settings);
+      MeltMouldCoupling(sph::Simulation<dim>                         &simulation,
+                        std::shared_ptr<sph::HeatPhysicsModule<dim>> thermal,
+                        fem::MouldSolver<dim>                        &mould,
+                        const CouplingSettings                       &settings,
+                        const fem::MouldSettings *mould_settings = nullptr);
+
+      ~MeltMouldCoupling();
 
       /// One coupling step; returns its length Dt [s].
       double
@@ -110,6 +169,48 @@ namespace sphcast
         return wall_ids.size();
       }
 
+      /// Number of wall particles re-tagged as other (non-mould) walls.
+      std::size_t
+      n_other_wall_particles() const
+      {
+        return n_other_walls;
+      }
+
+      /**
+       * Heat deposited into the mould through each interface point since
+       * the start [J] (J/m in 2D), in the order of
+       * fem::MouldSolver::interface_points(): zero where no melt has been.
+       */
+      const std::vector<double> &
+      interface_heat_by_point() const
+      {
+        return heat_by_point;
+      }
+
+      /// Implicit scheme: fixed-point iterations (trial passes) of the last
+      /// coupling step; 0 for the explicit scheme.
+      unsigned int
+      last_iterations() const
+      {
+        return last_iteration_count;
+      }
+
+      /// Implicit scheme: coupling steps that reached max_iterations
+      /// without meeting the tolerance.
+      unsigned int
+      n_unconverged_steps() const
+      {
+        return unconverged_steps;
+      }
+
+      /// Implicit scheme: largest residual max |T_mould(t^{n+1}) - T_seen|
+      /// at the end of the last coupling step's iterations [K].
+      double
+      last_residual() const
+      {
+        return last_fixed_point_residual;
+      }
+
       /// The exchange module.
       const MouldWallExchange<dim> &
       exchange() const
@@ -118,8 +219,8 @@ namespace sphcast
       }
 
     private:
-      sph::Simulation<dim>                     &sim;
-      std::shared_ptr<const sph::HeatPhysicsModule<dim>> thermal;
+      sph::Simulation<dim>                         &sim;
+      std::shared_ptr<sph::HeatPhysicsModule<dim>> thermal;
       fem::MouldSolver<dim>                    &mould;
       CouplingSettings                          settings;
       std::shared_ptr<MouldWallExchange<dim>>   exchange_module;
@@ -138,17 +239,55 @@ namespace sphcast
       /// 1 where energy_before is set (2 once matched after the step).
       std::vector<std::uint8_t> present_before;
 
-      EnergyLedger energy;
-      double       total_interface_heat = 0.;
-      double       last_rate            = 0.;
+      EnergyLedger        energy;
+      double              total_interface_heat = 0.;
+      double              last_rate            = 0.;
+      std::vector<double> heat_by_point;
+      std::size_t         n_other_walls = 0;
 
-      /// Push the FEM state to the mould wall particles.
+      // --- implicit scheme ---
+      /// The second mould solver of the trial passes.
+      std::unique_ptr<fem::MouldSolver<dim>> trial_mould;
+      /// Support points of the mould's finite element (sampled on the real
+      /// mould after the wall samples, to copy its state to trial_mould).
+      std::vector<std::array<double, dim>> node_points;
+      /// Index of each support point in node_points.
+      std::map<std::array<double, dim>, std::size_t> node_index;
+      unsigned int last_iteration_count      = 0;
+      unsigned int unconverged_steps         = 0;
+      double       last_fixed_point_residual = 0.;
+
+      /// Push mould temperatures @p T and conductivities @p k (one per wall
+      /// sample) to the mould wall particles of @p p.
       void
-      send_mould_state(const std::vector<double> &T,
+      send_mould_state(sph::Particles<dim>       &p,
+                       const std::vector<double> &T,
                        const std::vector<double> &k);
-      /// Heat per interface point from the exchange's accumulated heat.
+      /// Heat per interface point from the exchange's accumulated heat on
+      /// the particles @p p.
       std::vector<double>
-      collect_interface_heat() const;
+      collect_interface_heat(const sph::Particles<dim> &p) const;
+      /// Sample the real mould: temperatures and conductivities at the wall
+      /// samples, and (implicit) the temperatures at node_points.
+      void
+      sample_mould(std::vector<double> &T,
+                   std::vector<double> &k,
+                   std::vector<double> &T_nodes) const;
+      /// The coupling step proper with the melt seeing @p T_seen [K].
+      double
+      advance_with(const std::vector<double> &T_seen,
+                   const std::vector<double> &k_seen);
+      /**
+       * Implicit: K SPH sub-steps on copies of the particles and the
+       * thermal solver with the melt seeing @p T_seen (conductivities
+       * @p k_seen), the heat into the
+       * trial mould restarted from @p T_nodes, one FEM step; returns the
+       * trial mould's temperatures at the wall samples [K].
+       */
+      std::vector<double>
+      trial_pass(const std::vector<double> &T_seen,
+                 const std::vector<double> &k_seen,
+                 const std::vector<double> &T_nodes);
     };
   } // namespace coupling
 } // namespace sphcast

@@ -65,6 +65,17 @@ namespace sphcast
       void
       renumbered(const std::vector<std::uint32_t> &old_index_of_new) override;
 
+      /// An inlet appended melt particles [begin, end): the per-particle
+      /// arrays grow with them (melt books no heat here, so zeros).
+      void
+      added(sph::StepContext<dim> &, std::size_t, std::size_t end) override
+      {
+        rate.resize(end, 0.);
+        heat.resize(end, 0.);
+        k_wall.resize(end, 0.);
+        normals.resize(end, sph::Vec<dim>());
+      }
+
       /**
        * Interfacial heat-transfer coefficient h(t) [W/(m^2 K)] as a time
        * table; an empty table (the default) is perfect contact.

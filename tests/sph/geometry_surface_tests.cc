@@ -1,0 +1,429 @@
+// Geometry from surfaces: STL (ASCII and binary) and polyline loading,
+// closedness, enclosed volumes of the committed cavities against
+// input/meshes/README.md, lattice filling and wall layers, the scale guard,
+// and the fill-fraction / probe tracking of a filling scene.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <sphcast/common/input_error.h>
+#include <sphcast/sph/simulation.h>
+#include <sphcast/sph/surface_mesh.h>
+#include <string>
+#include <vector>
+
+using namespace sphcast::sph;
+
+namespace
+{
+  using Triangle = std::array<std::array<double, 3>, 3>;
+
+  /// The 12 triangles of the cube [0, L]^3, normals outwards.
+  std::vector<Triangle>
+  cube(const double L)
+  {
+    // Each face: corner, two edge directions ordered so that e1 x e2 is the
+    // outward normal.
+    std::vector<Triangle> t;
+    auto face = [&](std::array<double, 3> o,
+                    std::array<double, 3> e1,
+                    std::array<double, 3> e2) {
+      std::array<double, 3> a = o, b, c, d;
+      for (int k = 0; k < 3; ++k)
+        {
+          b[k] = o[k] + L * e1[k];
+          c[k] = o[k] + L * (e1[k] + e2[k]);
+          d[k] = o[k] + L * e2[k];
+        }
+      t.push_back({a, b, c});
+      t.push_back({a, c, d});
+    };
+    face({0, 0, 0}, {0, 1, 0}, {1, 0, 0}); // z = 0, normal -z
+    face({0, 0, L}, {1, 0, 0}, {0, 1, 0}); // z = L, normal +z
+    face({0, 0, 0}, {1, 0, 0}, {0, 0, 1}); // y = 0, normal -y
+    face({0, L, 0}, {0, 0, 1}, {1, 0, 0}); // y = L, normal +y
+    face({0, 0, 0}, {0, 0, 1}, {0, 1, 0}); // x = 0, normal -x
+    face({L, 0, 0}, {0, 1, 0}, {0, 0, 1}); // x = L, normal +x
+    return t;
+  }
+
+  void
+  write_ascii_stl(const std::string &name, const std::vector<Triangle> &t)
+  {
+    std::ofstream f(name);
+    f.precision(17);
+    f << "solid cube\n";
+    for (const auto &tri : t)
+      {
+        f << "  facet normal 0 0 0\n    outer loop\n";
+        for (const auto &v : tri)
+          f << "      vertex " << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
+        f << "    endloop\n  endfacet\n";
+      }
+    f << "endsolid cube\n";
+  }
+
+  void
+  write_binary_stl(const std::string &name, const std::vector<Triangle> &t)
+  {
+    std::ofstream f(name, std::ios::binary);
+    // "solid" in the header on purpose: exporters do that, and the reader
+    // must decide by size, not by the first word.
+    char header[80] = {};
+    std::strcpy(header, "solid binary cube written by geometry_surface_tests");
+    f.write(header, 80);
+    const std::uint32_t n = t.size();
+    f.write(reinterpret_cast<const char *>(&n), 4);
+    for (const auto &tri : t)
+      {
+        float normal[3] = {0, 0, 0};
+        f.write(reinterpret_cast<const char *>(normal), 12);
+        for (const auto &v : tri)
+          for (int k = 0; k < 3; ++k)
+            {
+              const float x = static_cast<float>(v[k]);
+              f.write(reinterpret_cast<const char *>(&x), 4);
+            }
+        const std::uint16_t attribute = 0;
+        f.write(reinterpret_cast<const char *>(&attribute), 2);
+      }
+  }
+
+  std::string
+  out(const std::string &name)
+  {
+    return std::string(SPHCAST_TEST_OUTPUT_DIR) + "_" + name;
+  }
+
+  std::string
+  mesh(const std::string &name)
+  {
+    return std::string(SPHCAST_SOURCE_DIR) + "/input/meshes/" + name;
+  }
+
+  /// A 3D scene whose only geometry is the filled cavity @p file.
+  SceneSettings
+  cavity_scene(const std::string &file, const double dp, const double scale)
+  {
+    SceneSettings s;
+    s.dimension        = 3;
+    s.particle_spacing = dp;
+    s.surfaces.push_back(SurfaceFile{file, scale, {}, true, true});
+    return s;
+  }
+
+  /// Fluid inside and walls outside of @p surface, walls within n_layers dp.
+  void
+  check_fill(const Simulation<3>    &sim,
+             const SurfaceMesh<3>   &surface,
+             const double            expected_fluid,
+             const double            tolerance,
+             const char             *what)
+  {
+    const auto  &p      = sim.particles();
+    const double dp     = sim.particle_spacing();
+    const double layers = std::ceil(2. * sim.smoothing_length() / dp - 1e-9);
+    std::size_t  n_fluid = 0, n_wall = 0, fluid_outside = 0, wall_inside = 0,
+                wall_far = 0;
+    for (std::size_t i = 0; i < p.n_particles(); ++i)
+      {
+        const double d = surface.signed_distance(p.position[i]);
+        if (p.kind[i] == ParticleKind::fluid)
+          {
+            ++n_fluid;
+            fluid_outside += !(d < 0.);
+          }
+        else
+          {
+            ++n_wall;
+            wall_inside += surface.inside(p.position[i]);
+            wall_far += d > layers * dp + 1e-9 * dp;
+          }
+      }
+    std::printf("  %s: %zu fluid (volume/dp^3 = %.0f, ratio %.4f), %zu wall\n",
+                what,
+                n_fluid,
+                expected_fluid,
+                n_fluid / expected_fluid,
+                n_wall);
+    EXPECT_NEAR(n_fluid / expected_fluid, 1., tolerance) << what;
+    EXPECT_EQ(fluid_outside, 0u) << what;
+    EXPECT_EQ(wall_inside, 0u) << what;
+    EXPECT_EQ(wall_far, 0u) << what;
+    EXPECT_GT(n_wall, 0u) << what;
+  }
+} // namespace
+
+// A closed cube, written in ASCII and in binary: both load to the same
+// 12 facets and volume L^3, and the scene fills it with L^3/dp^3 fluid
+// particles (the lattice is aligned with the cube, so the count is exact up
+// to the surface's float rounding) and wraps it in wall layers outside.
+TEST(GeometrySurface, CubeStlAsciiAndBinaryFill)
+{
+  const double L = 0.02, dp = 1e-3;
+  const auto   t = cube(L);
+  write_ascii_stl(out("cube_ascii.stl"), t);
+  write_binary_stl(out("cube_binary.stl"), t);
+  for (const std::string name : {"cube_ascii.stl", "cube_binary.stl"})
+    {
+      const SurfaceMesh<3> m(out(name), 1., {}, 5 * dp, "test", "Surface");
+      EXPECT_EQ(m.n_facets(), 12u);
+      // float rounding of the binary file: relative 1e-7 per coordinate.
+      EXPECT_NEAR(m.enclosed_volume(), L * L * L, 1e-6 * L * L * L) << name;
+      EXPECT_TRUE(m.inside(Vec<3>{{0.5 * L, 0.5 * L, 0.5 * L}}));
+      EXPECT_FALSE(m.inside(Vec<3>{{1.1 * L, 0.5 * L, 0.5 * L}}));
+      // Exact distance within the band: 0.3 L inside the x = 0 face.
+      EXPECT_NEAR(m.signed_distance(Vec<3>{{0.2 * L, 0.5 * L, 0.45 * L}}),
+                  -0.2 * L,
+                  1e-6 * L);
+      EXPECT_NEAR(m.signed_distance(Vec<3>{{L + 2 * dp, 0.5 * L, 0.5 * L}}),
+                  2 * dp,
+                  1e-6 * L);
+
+      SceneSettings s = cavity_scene(out(name), dp, 1.);
+      Simulation<3> sim(s);
+      check_fill(sim, m, L * L * L / (dp * dp * dp), 0.02, name.c_str());
+    }
+}
+
+// One triangle missing: the surface is open, inside/outside undefined; the
+// scene must refuse it naming the surface parameter.
+TEST(GeometrySurface, OpenStlIsInputError)
+{
+  auto t = cube(0.02);
+  t.pop_back();
+  write_ascii_stl(out("cube_open.stl"), t);
+  SceneSettings s = cavity_scene(out("cube_open.stl"), 1e-3, 1.);
+  try
+    {
+      Simulation<3> sim(s);
+      FAIL() << "an open STL was accepted";
+    }
+  catch (const sphcast::InputError &e)
+    {
+      std::printf("  open STL: %s\n", e.what());
+      EXPECT_EQ(e.parameter, "Geometry/Surface files");
+      EXPECT_NE(std::string(e.what()).find("not closed"), std::string::npos);
+    }
+}
+
+// The committed cavities load, are closed (the constructor checks), and
+// enclose the areas and volumes of input/meshes/README.md. The corners are
+// exact decimals in metres, so the divergence-theorem sum matches to
+// round-off.
+TEST(GeometrySurface, CommittedCavitiesAreaAndVolume)
+{
+  const SurfaceMesh<2> g2(mesh("gravity_plate_2d_cavity.txt"),
+                          1.,
+                          {},
+                          0.01,
+                          "test",
+                          "Surface");
+  const SurfaceMesh<2> h2(
+    mesh("hpdc_die_2d_cavity.txt"), 1., {}, 0.01, "test", "Surface");
+  const SurfaceMesh<3> g3(mesh("gravity_plate_3d_cavity.stl"),
+                          1.,
+                          {},
+                          0.01,
+                          "test",
+                          "Surface");
+  const SurfaceMesh<3> h3(
+    mesh("hpdc_die_3d_cavity.stl"), 1., {}, 0.01, "test", "Surface");
+  std::printf("  gravity 2D %.6f mm^2, hpdc 2D %.6f mm^2, gravity 3D %.6f "
+              "mm^3, hpdc 3D %.6f mm^3\n",
+              g2.enclosed_volume() * 1e6,
+              h2.enclosed_volume() * 1e6,
+              g3.enclosed_volume() * 1e9,
+              h3.enclosed_volume() * 1e9);
+  EXPECT_EQ(g2.n_facets(), 10u);
+  EXPECT_EQ(h2.n_facets(), 8u);
+  EXPECT_EQ(g3.n_facets(), 764u);
+  EXPECT_EQ(h3.n_facets(), 540u);
+  EXPECT_NEAR(g2.enclosed_volume(), 8916e-6, 1e-9 * 8916e-6);
+  EXPECT_NEAR(h2.enclosed_volume(), 4900e-6, 1e-9 * 4900e-6);
+  EXPECT_NEAR(g3.enclosed_volume(), 178320e-9, 1e-9 * 178320e-9);
+  EXPECT_NEAR(h3.enclosed_volume(), 19600e-9, 1e-9 * 19600e-9);
+  // Inside the plate, inside the sprue, in the chill (outside), in the sand.
+  EXPECT_TRUE(g2.inside(Vec<2>{{0.1, 0.03}}));
+  EXPECT_TRUE(g2.inside(Vec<2>{{0.006, 0.05}}));
+  EXPECT_FALSE(g2.inside(Vec<2>{{0.17, 0.03}}));
+  EXPECT_FALSE(g2.inside(Vec<2>{{0.03, 0.05}}));
+  EXPECT_TRUE(g3.inside(Vec<3>{{0.1, 0.03, 0.01}}));
+  EXPECT_FALSE(g3.inside(Vec<3>{{0.1, 0.03, 0.03}}));
+  EXPECT_TRUE(h2.inside(Vec<2>{{0.05, -0.02}}));
+  EXPECT_FALSE(h2.inside(Vec<2>{{0.02, -0.02}}));
+  EXPECT_TRUE(h3.inside(Vec<3>{{0.05, 0.02, 0.002}}));
+  EXPECT_FALSE(h3.inside(Vec<3>{{0.05, 0.02, 0.005}}));
+}
+
+// The gravity plate cavity filled with fluid. At dp = 2 mm every wall of
+// the cavity (multiples of 2 mm from the sprue's x = 0, y = 0, z = 0) lies
+// half a spacing from the lattice, so the count is volume/dp^3 up to the
+// cup's slanted sides. At dp = 2.5 mm (README: "about 11 400" =
+// 178 320 mm^3 / 2.5^3 mm^3) the 12 mm sprue and runner are 4.8 spacings
+// wide: the lattice cannot sit half a spacing from both of their walls, and
+// the particles closer than 0.4 dp to a wall are not laid, 2.6 % of the
+// count (measured 11 112 of 11 412). Every fluid particle inside, every
+// wall particle outside within the wall thickness.
+TEST(GeometrySurface, GravityPlate3DFill)
+{
+  const std::string    f = mesh("gravity_plate_3d_cavity.stl");
+  const SurfaceMesh<3> m(f, 1., {}, 0.02, "test", "Surface");
+  for (const double dp : {2e-3, 2.5e-3})
+    {
+      Simulation<3> sim(cavity_scene(f, dp, 1.));
+      check_fill(sim,
+                 m,
+                 m.enclosed_volume() / std::pow(dp, 3),
+                 dp == 2e-3 ? 0.01 : 0.03,
+                 dp == 2e-3 ? "plate, dp = 2 mm" : "plate, dp = 2.5 mm");
+    }
+}
+
+// The cavity STL (metres) read as millimetres (scale 1000) at dp = 1 mm:
+// 180 x 100 x 20 m of lattice, ~4e14 points. Refused with an InputError
+// before the particle arrays grow (it returns at once).
+TEST(GeometrySurface, AbsurdScaleIsInputErrorBeforeAllocating)
+{
+  SceneSettings s = cavity_scene(mesh("gravity_plate_3d_cavity.stl"),
+                                 1e-3,
+                                 1000.);
+  try
+    {
+      Simulation<3> sim(s);
+      FAIL() << "a 4e14-point lattice was accepted";
+    }
+  catch (const sphcast::InputError &e)
+    {
+      std::printf("  absurd scale: %s\n", e.what());
+      EXPECT_EQ(e.parameter, "Geometry/Particle spacing");
+      EXPECT_NE(std::string(e.what()).find("scale"), std::string::npos);
+    }
+}
+
+// A 2D box filled from an inlet in its lid: the fill fraction of the space
+// below the inlet does not fall while the pool rises and climbs from 0 to ~1, and each probe's arrival time
+// stays NaN while no fluid particle is within the kernel support of it and
+// is set between the first touch (a fluid particle within 2h) and the
+// covering of the probe (the fluid count within 2 dp reaching 80 % of the
+// lattice's).
+TEST(GeometrySurface, FillFractionAndProbeArrival)
+{
+  const double  dp = 1e-3;
+  SceneSettings s;
+  s.dimension        = 2;
+  s.particle_spacing = dp;
+  s.containers.push_back({Box{{0, 0, 0}, {0.02, 0.05, 0}}, false});
+  Inlet in;
+  in.centre      = {0.01, 0.044, 0};
+  in.direction   = {0, -1, 0};
+  in.radius      = 0.005;
+  in.speed_table = {{0., 0.5}};
+  s.inlets.push_back(in);
+  // The fluid space below the inlet, grown by a spacing through the walls:
+  // fluid particles may sit a fraction of dp beyond a wall's surface (the
+  // surface is a kernel-smoothed notion), and a region ending exactly at the
+  // wall lost them (measured: the count fell by 2 at 38 % full).
+  s.fill_region = Box{{-dp, -dp, 0}, {0.02 + dp, 0.04, 0}};
+  s.probes.push_back(Probe{"under_jet", {0.01, 0.002, 0}});
+  s.probes.push_back(Probe{"corner", {0.003, 0.017, 0}});
+  Simulation<2> sim(s);
+
+  const auto &p       = sim.particles();
+  const double support = 2. * sim.smoothing_length();
+  // Fluid particles within 2 dp of a point once it is covered: the disc's
+  // area over dp^2.
+  const double lattice_near = M_PI * 4.;
+  const std::size_t   n_probes = s.probes.size();
+  std::vector<double> touch(n_probes, NAN), cover(n_probes, NAN);
+  double              last_fill = sim.diagnostics().fill_fraction,
+         max_drop = 0., max_drop_early = 0.;
+  EXPECT_EQ(last_fill, 0.);
+  std::size_t n_nan_ok = 0;
+  double      unexplained_drop = 0.;
+  while (sim.time() < 0.6 && sim.diagnostics().fill_fraction < 0.95)
+    {
+      sim.step();
+      const double fill = sim.diagnostics().fill_fraction;
+      // The region is closed but for its top: it can only lose particles
+      // that rose above it (splash), so a drop of the fill fraction is
+      // bounded by them. Capacity = particles inside / fill fraction.
+      std::size_t n_inside = 0, n_above = 0;
+      for (std::size_t i = 0; i < p.n_particles(); ++i)
+        if (p.kind[i] == ParticleKind::fluid)
+          {
+            const bool in_x = p.position[i][0] >= s.fill_region.lower[0] &&
+                              p.position[i][0] <= s.fill_region.upper[0];
+            if (in_x && p.position[i][1] > s.fill_region.upper[1])
+              ++n_above;
+            else if (in_x && p.position[i][1] >= s.fill_region.lower[1])
+              ++n_inside;
+          }
+      if (fill > 0. && fill < 1.)
+        {
+          const double capacity = n_inside / fill;
+          if (last_fill - fill > 0.)
+            unexplained_drop = std::max(
+              unexplained_drop, (last_fill - fill) * capacity - n_above);
+        }
+      if (fill < 0.6)
+        max_drop_early = std::max(max_drop_early, last_fill - fill);
+      max_drop          = std::max(max_drop, last_fill - fill);
+      last_fill         = fill;
+      const auto arrival = sim.probe_arrival_times();
+      for (std::size_t k = 0; k < n_probes; ++k)
+        {
+          const Vec<2> x{{s.probes[k].point[0], s.probes[k].point[1]}};
+          double       r_min = 1e300;
+          int          near  = 0;
+          for (std::size_t i = 0; i < p.n_particles(); ++i)
+            if (p.kind[i] == ParticleKind::fluid)
+              {
+                const double r = norm(p.position[i] - x);
+                r_min          = std::min(r_min, r);
+                near += r < 2. * dp;
+              }
+          if (std::isnan(touch[k]) && r_min < support)
+            touch[k] = sim.time();
+          if (std::isnan(cover[k]) && near >= 0.8 * lattice_near)
+            cover[k] = sim.time();
+          if (std::isnan(touch[k]))
+            {
+              EXPECT_TRUE(std::isnan(arrival[k]))
+                << s.probes[k].name << " at t = " << sim.time();
+              ++n_nan_ok;
+            }
+        }
+    }
+  const auto arrival = sim.probe_arrival_times();
+  std::printf("  fill fraction %.4f at t = %.4f s (%lu steps), largest "
+              "drop %.2e (%.2e below 0.6)\n",
+              last_fill,
+              sim.time(),
+              sim.n_steps(),
+              max_drop,
+              max_drop_early);
+  for (std::size_t k = 0; k < n_probes; ++k)
+    std::printf("  probe %s: touched %.4f s, arrival %.4f s, covered %.4f s\n",
+                s.probes[k].name.c_str(),
+                touch[k],
+                arrival[k],
+                cover[k]);
+  // The fill fraction only falls when particles splash above the region
+  // (measured: at most 1 of its ~400 lattice places at a time); every drop
+  // is accounted for by particles above its top, to round-off.
+  EXPECT_LE(unexplained_drop, 1e-9);
+  EXPECT_GE(last_fill, 0.95);
+  EXPECT_GT(n_nan_ok, 0u);
+  for (std::size_t k = 0; k < n_probes; ++k)
+    {
+      ASSERT_FALSE(std::isnan(arrival[k])) << s.probes[k].name;
+      EXPECT_GE(arrival[k], touch[k]) << s.probes[k].name;
+      EXPECT_LE(arrival[k], cover[k]) << s.probes[k].name;
+    }
+  // The jet reaches the floor before the pool reaches the corner probe.
+  EXPECT_LT(arrival[0], arrival[1]);
+}
