@@ -521,7 +521,15 @@ namespace sphcast
                          "behind a wall or outside the domain)";
                     failure = m.str();
                   }
-                else if (w.depth > 0.)
+                else if (w.depth == 0.)
+                  {
+                    std::ostringstream m;
+                    m << "step " << sim.n_steps() << ", t = " << sim.time()
+                      << " s: " << d.n_leaked
+                      << " fluid particle(s) left the mould (not located)";
+                    failure = m.str();
+                  }
+                else
                   {
                     // In the first wall row, not through it: counted.
                     if (n_wall_contact_checks == 0)

@@ -567,22 +567,37 @@ namespace sphcast
       const double reach   = 2 * h + 3 * dp + spacing;
       std::vector<double> closest(points.size(),
                                   std::numeric_limits<double>::infinity());
-      double worst_step = 0.;
+      // Per step: the interface closure where the step exchanges enough
+      // for double precision to resolve 1e-10 of it, and everywhere against
+      // the resolution of the states (sum m H of the melt, the mould's
+      // stored energy): H ~ 1e6 J/kg and T ~ 500 K are doubles, so each
+      // sub-step rounds a particle's m H at ~1e-16 of itself.
+      const coupling::EnergyLedger &ledger = scene.coupler->ledger();
+      double worst_resolved = 0., worst_closure_floor = 0., worst_mould = 0.;
+      unsigned n_resolved = 0;
       while (scene.coupler->time() < end_time)
         {
+          const double t_before = scene.coupler->time();
           scene.coupler->step();
-          worst_step = std::max(worst_step,
-                                scene.coupler->ledger().max_step_relative_error());
+          const double Q = scene.coupler->last_interface_heat_rate() *
+                           (scene.coupler->time() - t_before);
+          const double melt_content =
+            std::abs(scene.heat_module->solver().ledger().content);
+          const double mould_content = std::abs(scene.mould->stored_energy());
+          if (std::abs(Q) >= 1e-6 * melt_content)
+            {
+              ++n_resolved;
+              worst_resolved =
+                std::max(worst_resolved,
+                         ledger.last_step_interface_mismatch() / std::abs(Q));
+            }
+          worst_closure_floor =
+            std::max(worst_closure_floor,
+                     ledger.last_step_interface_mismatch() / melt_content);
+          worst_mould = std::max(worst_mould,
+                                 ledger.last_step_absolute_error() /
+                                   mould_content);
           const auto &p = scene.simulation->particles();
-          if (std::getenv("SPHCAST_DEBUG")) {
-            double xmin=1, xmax=-1, ymin=1, ymax=-1; unsigned nf=0;
-            for (std::size_t i = 0; i < p.n_particles(); ++i)
-              if (p.kind[i] != sph::ParticleKind::wall) { ++nf;
-                xmin=std::min(xmin,p.position[i][0]); xmax=std::max(xmax,p.position[i][0]);
-                ymin=std::min(ymin,p.position[i][1]); ymax=std::max(ymax,p.position[i][1]);}
-            std::cerr << scene.coupler->time() << " n=" << nf << " x " << xmin << ".." << xmax << " y " << ymin << ".." << ymax
-                      << " led=" << scene.coupler->ledger().max_step_relative_error() << " Q=" << scene.coupler->interface_heat() << " dEm=" << scene.coupler->ledger().melt_energy_change() << " dEmo=" << scene.coupler->ledger().mould_energy_change() << " out=" << scene.coupler->ledger().outer_heat_loss() << "\n";
-          }
           for (std::size_t q = 0; q < points.size(); ++q)
             for (std::size_t i = 0; i < p.n_particles(); ++i)
               if (p.kind[i] != sph::ParticleKind::wall)
@@ -608,7 +623,7 @@ namespace sphcast
             wet_rise += heat[q] * (T[q] - 273.15 - T_mould);
             wet_weight += heat[q];
           }
-      // Far: 5 mm (about 6 sqrt(alpha t) of H13 at 0.1 s) from every
+      // Far: 5 mm (about 7 sqrt(alpha t) of H13 at 0.06 s) from every
       // point that got heat.
       double far_change = 0.;
       for (std::size_t q = 0; q < points.size(); ++q)
@@ -629,13 +644,35 @@ namespace sphcast
       wet_rise = wet_weight > 0. ? wet_rise / wet_weight : 0.;
 
       std::vector<VerificationCheck> rows;
+      rows.push_back(measured_check(
+        name,
+        "melt loss = heat deposited, worst of the " + num(n_resolved) +
+          " coupling steps exchanging >= 1e-6 of the melt's enthalpy [-]",
+        worst_resolved,
+        0.,
+        n_resolved > 0 ? worst_resolved : 1.,
+        1e-10));
+      rows.push_back(measured_check(
+        name,
+        "melt loss = heat deposited, every one of " + num(ledger.n_steps()) +
+          " steps: |loss - deposited| / melt enthalpy [-]",
+        worst_closure_floor,
+        0.,
+        worst_closure_floor,
+        1e-14));
+      rows.push_back(measured_check(
+        name,
+        "energy ledger with the mould's stored energy, every step: "
+        "|melt + mould + outer| / mould content [-]",
+        worst_mould,
+        0.,
+        worst_mould,
+        1e-13));
       rows.push_back(measured_check(name,
-                                    "energy ledger, worst coupling step over " +
-                                      num(scene.coupler->ledger().n_steps()) +
-                                      " steps [-]",
-                                    worst_step,
+                                    "energy ledger, whole run [-]",
+                                    ledger.run_relative_error(),
                                     0.,
-                                    worst_step,
+                                    ledger.run_relative_error(),
                                     1e-10));
       rows.push_back(measured_check(
         name,

@@ -20,11 +20,12 @@ function(sphcast_add_gtest name dir)
   if(ARG_DEALII)
     list(APPEND _sources ${CMAKE_CURRENT_SOURCE_DIR}/support/mpi_gtest_main.cc)
     add_executable(${name} ${_sources})
-    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest)
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest OpenMP::OpenMP_CXX)
     sphcast_dealii_target(${name})
   else()
+    list(APPEND _sources ${CMAKE_CURRENT_SOURCE_DIR}/support/sph_gtest_main.cc)
     add_executable(${name} ${_sources})
-    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+    target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest)
     sphcast_sph_flags(${name})
   endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -38,8 +39,10 @@ function(sphcast_add_gtest name dir)
              COMMAND ${SPHCAST_MPIEXEC} -np ${ARG_MPI_RANKS} --oversubscribe $<TARGET_FILE:${name}>)
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "${SPHCAST_TEST_ENV}" PROCESSORS ${ARG_MPI_RANKS})
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                         PROPERTIES ENVIRONMENT "${SPHCAST_TEST_ENV}")
+    # The thread count and MPI's root permission are set by the test mains
+    # and the command runner (gtest_discover_tests cannot forward a list of
+    # environment variables).
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
 

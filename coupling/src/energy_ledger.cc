@@ -36,6 +36,8 @@ namespace sphcast
       mould_total      = 0.;
       total_outer_loss        = 0.;
       max_step_error          = 0.;
+      max_step_abs_error      = 0.;
+      max_interface_error     = 0.;
       steps                   = 0;
     }
 
@@ -51,7 +53,28 @@ namespace sphcast
       mould_total += mould_change;
       total_outer_loss += outer_heat_loss;
       max_step_error = std::max(max_step_error, std::isfinite(e) ? e : INFINITY);
+      const double a = std::abs(melt_change + mould_change + outer_heat_loss);
+      max_step_abs_error =
+        std::max(max_step_abs_error, std::isfinite(a) ? a : INFINITY);
+      last_error     = e;
+      last_abs_error = a;
       ++steps;
+      return e;
+    }
+
+    double
+    EnergyLedger::record_interface(const double melt_loss_to_mould,
+                                   const double deposited,
+                                   const double subtracted)
+    {
+      const double scale = std::max({std::abs(melt_loss_to_mould),
+                                     std::abs(deposited),
+                                     std::abs(subtracted)});
+      const double e =
+        scale > 0. ? std::abs(melt_loss_to_mould - deposited) / scale : 0.;
+      max_interface_error =
+        std::max(max_interface_error, std::isfinite(e) ? e : INFINITY);
+      last_interface_mismatch = std::abs(melt_loss_to_mould - deposited);
       return e;
     }
 

@@ -1,8 +1,6 @@
 #include <sphcast/coupling/melt_mould_coupling.h>
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -410,19 +408,23 @@ namespace sphcast
       send_mould_state(sim.particles(), T_seen, k_seen);
       exchange_module->reset_accumulated_heat();
 
-      // The melt's energy change is summed particle by particle
-      // (m H_after - m H_before): the difference of the two totals would
-      // lose the digits the ledger checks.
+      // The melt's energy change is summed particle by particle as
+      // m (H_after - H_before): the difference of the two totals would lose
+      // the digits the ledger checks, and so would m H_after - m H_before
+      // (each product is rounded at the size of the whole enthalpy, 1e-13
+      // of a particle's 2.6 kJ/m, against 4 mJ/m on the first contact).
       const sph::Particles<dim> &p = sim.particles();
       auto evolves = [&](const std::size_t i) {
         return thermal->solver().role(p, i) == sph::ThermalRole::active;
       };
       energy_before.assign(p.next_id, 0.);
+      mass_before.assign(p.next_id, 0.);
       present_before.assign(p.next_id, 0);
       for (std::size_t i = 0; i < p.n_particles(); ++i)
         if (evolves(i))
           {
-            energy_before[p.id[i]]  = p.mass[i] * p.enthalpy[i];
+            energy_before[p.id[i]]  = p.enthalpy[i];
+            mass_before[p.id[i]]    = p.mass[i];
             present_before[p.id[i]] = 1;
           }
 
@@ -435,18 +437,19 @@ namespace sphcast
         if (evolves(i))
           {
             const std::uint64_t id = p.id[i];
-            const double        e  = p.mass[i] * p.enthalpy[i];
             if (id < present_before.size() && present_before[id] == 1)
               {
-                melt_change += e - energy_before[id];
+                melt_change += p.mass[i] * (p.enthalpy[i] - energy_before[id]);
                 present_before[id] = 2;
               }
             else
-              melt_change += e;
+              melt_change += p.mass[i] * p.enthalpy[i];
           }
+      // Particles gone since (outflow) take their whole enthalpy along;
+      // their mass is the same as before (it never changes).
       for (std::size_t id = 0; id < present_before.size(); ++id)
         if (present_before[id] == 1)
-          melt_change -= energy_before[id];
+          melt_change -= mass_before[id] * energy_before[id];
       const sph::ThermalEnergyLedger &l1 = thermal->solver().ledger();
       // Poured-in enthalpy is not heat from the mould; heat to thermal walls
       // that are not the mould left the system.
@@ -469,8 +472,6 @@ namespace sphcast
       // surface, cooling channels) this step.
       const double outer_loss =
         -((mould.boundary_heat_inflow() - mould_inflow_0) - Q);
-      if (std::getenv("SPHCAST_DEBUG") && Q != 0.)
-        std::fprintf(stderr, "dEmelt=%.17g dEmould=%.17g Q=%.17g out=%.17g walls=%.17g inflow=%.17g\n", melt_change, mould.stored_energy() - mould_energy_0, Q, outer_loss, to_other_walls, l1.net_inflow - l0.net_inflow);
       energy.record(melt_change,
                     mould.stored_energy() - mould_energy_0,
                     outer_loss + to_other_walls,
@@ -478,6 +479,12 @@ namespace sphcast
                               std::abs(outer_loss),
                               std::abs(to_other_walls),
                               std::abs(l1.net_inflow - l0.net_inflow)}));
+      // melt_change is net of inflow already; what the other walls took is
+      // not the mould's.
+      energy.record_interface(-(melt_change + to_other_walls),
+                              Q,
+                              std::abs(l1.net_inflow - l0.net_inflow) +
+                                std::abs(to_other_walls));
       return dt;
     }
 

@@ -29,7 +29,12 @@ namespace sphcast
       std::filesystem::create_directories(work_dir);
       const std::string out_file = work_dir + "/.stdout";
       const std::string err_file = work_dir + "/.stderr";
-      const std::string cmd = "cd '" + work_dir + "' && '" SPHCAST_EXECUTABLE
+      // One OpenMP thread (see sph_gtest_main.cc); MPI may run as root.
+      const char       *threads = std::getenv("SPHCAST_TEST_THREADS");
+      const std::string env =
+        std::string("OMP_NUM_THREADS=") + (threads ? threads : "1") +
+        " OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ";
+      const std::string cmd = "cd '" + work_dir + "' && " + env + "'" SPHCAST_EXECUTABLE
                               "' " + args + " >'" + out_file + "' 2>'" +
                               err_file + "' </dev/null";
       const int     status = std::system(cmd.c_str());

@@ -3,10 +3,16 @@
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstdlib>
 
 int
 main(int argc, char **argv)
 {
+  // One thread per process unless asked otherwise: see sph_gtest_main.cc.
+  const char *threads = std::getenv("SPHCAST_TEST_THREADS");
+  omp_set_num_threads(threads ? std::atoi(threads) : 1);
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   ::testing::InitGoogleTest(&argc, argv);
   // Under mpirun only rank 0 reports, so the output stays readable.

@@ -52,11 +52,67 @@ namespace sphcast
              double outer_heat_loss,
              double exchanged = 0.);
 
+      /**
+       * Record the interface closure of the step just recorded: the melt's
+       * loss to the mould, @p melt_loss_to_mould [J] (its energy change
+       * less what other thermal walls took and what was poured in, sign
+       * flipped), against the heat deposited on the mould, @p deposited
+       * [J], relative to the larger of the two and @p subtracted, the
+       * poured-in enthalpy and other walls' heat taken off the melt's
+       * change [J] (>= 0; their round-off enters the loss). Both sides are
+       * sums of exchanged quantities, free of the stored
+       * totals, so they agree to round-off of the exchange itself; the
+       * mould's stored energy, by contrast, is resolved only to about 1e-16
+       * of its whole content (its temperatures are doubles in K), which
+       * bounds record()'s imbalance on a step that exchanges little
+       * (first contact). Returns the relative closure error.
+       */
+      double
+      record_interface(double melt_loss_to_mould,
+                       double deposited,
+                       double subtracted = 0.);
+
       /// Largest relative imbalance of any step so far [-].
       double
       max_step_relative_error() const
       {
         return max_step_error;
+      }
+
+      /// Largest absolute imbalance |dE_melt + dE_mould + Q_out| of any
+      /// step so far [J].
+      double
+      max_step_absolute_error() const
+      {
+        return max_step_abs_error;
+      }
+
+      /// Largest relative interface closure error of any step so far [-].
+      double
+      max_step_interface_error() const
+      {
+        return max_interface_error;
+      }
+
+      /// The last step's relative imbalance (record()) [-].
+      double
+      last_step_relative_error() const
+      {
+        return last_error;
+      }
+
+      /// The last step's absolute imbalance (record()) [J].
+      double
+      last_step_absolute_error() const
+      {
+        return last_abs_error;
+      }
+
+      /// The last step's interface closure |loss - deposited| [J].
+      double
+      last_step_interface_mismatch() const
+      {
+        return last_interface_mismatch;
       }
 
       /// Relative imbalance of the whole run so far [-].
@@ -96,6 +152,10 @@ namespace sphcast
       double       melt_total = 0., mould_total = 0.;
       double       total_outer_loss = 0.;
       double       max_step_error   = 0.;
+      double       max_step_abs_error  = 0.;
+      double       max_interface_error = 0.;
+      double       last_error = 0., last_abs_error = 0.;
+      double       last_interface_mismatch = 0.;
       unsigned int steps            = 0;
     };
   } // namespace coupling

@@ -234,8 +234,10 @@ namespace sphcast
       /// Surface normal (into the cavity) at each sample.
       std::vector<sph::Vec<dim>> normal_of_sample;
 
-      /// m H of each particle id at the start of a step [J].
+      /// H of each particle id at the start of a step [J/kg].
       std::vector<double> energy_before;
+      /// m of each particle id at the start of a step [kg] (kg/m in 2D).
+      std::vector<double> mass_before;
       /// 1 where energy_before is set (2 once matched after the step).
       std::vector<std::uint8_t> present_before;
 
