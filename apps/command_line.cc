@@ -58,15 +58,13 @@ namespace sphcast
           }
         else if (a == "--output")
           cl.output_directory = value_of(i, argc, argv, a);
-        else if (a == "--restart")
-          cl.restart_directory = value_of(i, argc, argv, a);
         else if (a == "--quick")
           cl.quick = true;
         else if (a.size() > 1 && a[0] == '-')
           throw InputError(where,
                            a,
                            "unknown option",
-                           "--set, --threads, --output, --restart, --quick, "
+                           "--set, --threads, --output, --quick, "
                            "--help, --version");
         else if (cl.command.empty())
           cl.command = a;

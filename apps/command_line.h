@@ -22,8 +22,6 @@ namespace sphcast
     unsigned int threads = 0;
     /// `--output DIR`; empty means the case's own `Output/Directory`.
     std::string output_directory;
-    /// `--restart DIR`: continue the run checkpointed in DIR.
-    std::string restart_directory;
     /// `--quick`: the short variant of verify/bench (for tests and CI).
     bool quick = false;
   };

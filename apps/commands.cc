@@ -34,7 +34,6 @@ Options:
   --threads N                  threads for SPH loops and deal.II tasks
   --output DIR                 output directory (default: Output/Directory,
                                else results/<Case name>)
-  --restart DIR                continue the run checkpointed in DIR
   --quick                      short variants of verify and bench
 
 Exit status: 0 success, 1 failed run or verification, 2 bad input.

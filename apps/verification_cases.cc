@@ -296,9 +296,10 @@ namespace sphcast
     }
 
     /// Largest zig-zag of a time series: over every turning point, the
-    /// smaller of the two steps around it [same unit]. A smooth history has
-    /// turning points only where it is flat (near zero); an oscillating
-    /// coupling flips sign every step with its full amplitude.
+    /// smaller of the two steps around it [same unit]. A smooth history
+    /// turns only where it is flat, so both steps are small there (a
+    /// physical peak sampled every Dt: its curvature times Dt^2); the
+    /// staggered coupling's overshoot turns with a full step on both sides.
     double
     oscillation(const std::vector<double> &v)
     {
@@ -713,6 +714,7 @@ namespace sphcast
       unsigned int unconverged = 0, max_iterations = 0, steps = 0;
       double mean_iterations = 0.;
       double wall_s = 0.;
+      std::vector<double> T_copper_history, T_sand_history;
     };
 
     /**
@@ -767,6 +769,8 @@ namespace sphcast
               std::abs(Ts.back()) > 1e5)
             break;
         }
+      r.T_copper_history = Tc;
+      r.T_sand_history   = Ts;
       r.steps           = Tc.size();
       r.osc_copper      = oscillation(Tc);
       r.osc_sand        = oscillation(Ts);
@@ -867,10 +871,12 @@ namespace sphcast
        "sweep",
        [](const bool quick) {
          std::vector<VerificationCheck> rows;
-         for (const unsigned K : {5u, 20u, 50u, 100u, 200u, 500u})
-           for (const std::string scheme : {"Explicit", "Implicit"})
+         const bool fine = std::getenv("SWEEP_FINE") != nullptr;
+         for (const unsigned K : fine ? std::vector<unsigned>{40u, 60u, 80u, 100u, 120u, 160u, 200u} : std::vector<unsigned>{20u, 25u, 30u, 35u, 40u, 50u, 1000u, 2000u})
+           for (const std::string scheme : {"Explicit"})
              {
-               const ChillRun r = chill_run("zz", scheme, quick ? 5e-4 : 2.5e-4, 50, K, 3.0);
+               const ChillRun r = chill_run("zz", scheme, fine ? 2.5e-4 : 5e-4, fine ? 100 : 50, K, fine ? 1.5 : (K >= 1000 ? 12. : 3.0));
+               if (std::getenv("SWEEP_HIST") && K >= 1000) { std::cerr << scheme << " K=" << K << " Cu:"; for (std::size_t n = 0; n < std::min<std::size_t>(r.steps, 30); ++n) std::cerr << " " << std::round((r.T_copper_history[n]-273.15)*10)/10; std::cerr << "\n  sand:"; for (std::size_t n = 0; n < std::min<std::size_t>(r.steps, 30); ++n) std::cerr << " " << std::round((r.T_sand_history[n]-273.15)*10)/10; std::cerr << "\n"; }
                rows.push_back(measured_check("zz", scheme + " K=" + num(K) + " osc_cu T_cu=" + num(r.T_copper) + " it=" + num(r.mean_iterations) + " wall=" + num(r.wall_s), r.osc_copper, 0, 0, 1));
                rows.push_back(measured_check("zz", scheme + " K=" + num(K) + " osc_sand T_sand=" + num(r.T_sand) + " unconv=" + num(r.unconverged) + " steps=" + num(r.steps), r.osc_sand, 0, 0, 1));
              }

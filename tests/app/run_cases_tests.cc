@@ -1,0 +1,214 @@
+// `sphcast run` end to end: a tiny coupled casting runs to completion and
+// reports what a casting run must report; a run that goes wrong stops with
+// a diagnostic naming step and particle; the casting cases of input/ are
+// valid input that builds (melt scene, mould, coupling).
+#include <command_runner.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace sphcast::testing;
+
+namespace
+{
+  std::string
+  slurp(const std::string &path)
+  {
+    std::ifstream     in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+  nlohmann::json
+  read_summary(const std::string &dir)
+  {
+    return nlohmann::json::parse(slurp(dir + "/summary.json"));
+  }
+
+  /**
+   * A 30 x 20 mm cavity in a 50 x 30 mm H13 block (200 °C), A356 at 700 °C
+   * poured through a 4 mm inlet 10 mm above the floor, heat and
+   * solidification on, the fill region the bottom half of the cavity. The
+   * SPH container is the cavity, its side walls open at the top.
+   */
+  std::string
+  tiny_coupled_case(const double end_time)
+  {
+    std::ostringstream t;
+    t << "set Dimension = 2\nset Case name = tiny_coupled\n"
+      << "subsection Time\n  set End time = " << end_time
+      << "\n  set Time step = 0.001\nend\n"
+      << "subsection Output\n  set Interval = 0.02\n"
+      << "  set Probe interval = 0.005\nend\n"
+      << "subsection Geometry\n  set Particle spacing = 0.001\n"
+      << "  set Container boxes = 0.01,0.01 : 0.04,0.045\n"
+      << "  set Open top = true\n"
+      << "  set Domain = 0.005,0.005 : 0.045,0.046\nend\n"
+      << "subsection Inflow\n  set Inlets = 0.02,0.02 : 0,-1 : 0.002\n"
+      << "  set Speed table = 0:0.3\nend\n"
+      << "subsection Probes\n  set Fill region = 0.01,0.01 : 0.04,0.012\nend\n"
+      << "subsection Heat\n  set Enabled = true\n"
+      << "  set Initial melt temperature = 700\n"
+      << "  subsection Thermal wall\n    set Type = Adiabatic\n  end\nend\n"
+      << "subsection Solidification\n  set Enabled = true\nend\n"
+      << "subsection Coupling\n  set Sub-steps = 20\n"
+      << "  set Interfacial heat transfer coefficient = 5000\nend\n"
+      << "subsection Mould\n  set Enabled = true\n"
+      << "  set Cavity boundaries = cavity\n"
+      << "  set Initial temperature = 200\n"
+      << "  set Probes = floor: 0.025, 0.008\n"
+      << "  subsection Mesh\n    set Source = block\n"
+      << "    set Block size = 0.05, 0.03\n    set Block cells = 25, 15\n"
+      << "    set Cavity = 0.01, 0.01, 0.04, 0.03\n  end\n"
+      << "  subsection Materials\n    set Assignment = mould: h13_steel\n  end\n"
+      // The ledger resolves the FEM only to its solver tolerances (H13's
+      // c_p(T) makes the step nonlinear).
+      << "  subsection Time integration\n    set Nonlinear tolerance = 1e-10\n"
+      << "  end\n"
+      << "  subsection Linear solver\n    set Tolerance = 1e-13\n  end\n"
+      << "end\n";
+    return t.str();
+  }
+} // namespace
+
+// (a) Runs to completion: exit 0, the summary keys with sane values, the
+// energy ledger closed to 1e-10 every coupling step, mass to round-off, the
+// series and ParaView files written, the figures in the log.
+TEST(RunCases, TinyCoupledCastingCompletes)
+{
+  const std::string dir = fresh_directory("run_tiny_coupled");
+  write_text(dir + "/case.prm", tiny_coupled_case(0.06));
+  const auto r = run_sphcast("run case.prm --output out", dir);
+  ASSERT_EQ(r.exit_status, 0) << r.out << r.err;
+  const std::string out = dir + "/out";
+  const auto        s   = read_summary(out);
+  for (const char *key : {"case",
+                          "dim",
+                          "end_time_s",
+                          "steps",
+                          "wall_time_s",
+                          "particles",
+                          "mould_dofs",
+                          "particle_steps_per_second",
+                          "peak_memory_bytes",
+                          "energy_balance_relative_error",
+                          "mass_balance_relative_error",
+                          "errors",
+                          "fill_time_s",
+                          "fill_fraction_max",
+                          "time_to_full_solidification_s",
+                          "solidification_start_s",
+                          "peak_mould_probe_temperatures_C",
+                          "peak_mould_wall_temperature_C"})
+    EXPECT_TRUE(s.contains(key)) << "summary.json lacks " << key;
+  EXPECT_EQ(s["status"], "completed");
+  EXPECT_EQ(s["case"], "tiny_coupled");
+  EXPECT_EQ(s["dim"], 2);
+  EXPECT_NEAR(s["end_time_s"].get<double>(), 0.06, 1e-3);
+  EXPECT_GT(s["steps"].get<long>(), 100);
+  EXPECT_GT(s["particles"].get<long>(), s["fluid_particles"].get<long>());
+  EXPECT_GT(s["fluid_particles"].get<long>(), 100);
+  // 26 x 16 vertices of the 2 mm block less the 14 x 10 inside the cavity
+  // (open at the block's top), Q1.
+  EXPECT_EQ(s["mould_dofs"].get<long>(), 26 * 16 - 14 * 10);
+  EXPECT_GT(s["particle_steps_per_second"].get<double>(), 0.);
+  EXPECT_GT(s["peak_memory_bytes"].get<double>(), 1e6);
+  EXPECT_LT(s["energy_balance_relative_error"].get<double>(), 1e-10);
+  EXPECT_LT(s["mass_balance_relative_error"].get<double>(), 1e-12);
+  EXPECT_TRUE(s["errors"].is_object());
+  // 0.3 m/s through 4 mm fills 30 x 2 mm in ~0.05 s.
+  ASSERT_TRUE(s["fill_time_s"].is_number()) << s.dump(2);
+  EXPECT_GT(s["fill_time_s"].get<double>(), 0.02);
+  EXPECT_LT(s["fill_time_s"].get<double>(), 0.06);
+  // The floor is heated by the melt above it, the die is never hotter than
+  // the melt.
+  EXPECT_GT(s["peak_mould_wall_temperature_C"].get<double>(), 201.);
+  EXPECT_LT(s["peak_mould_wall_temperature_C"].get<double>(), 700.);
+  EXPECT_GT(s["peak_mould_probe_temperatures_C"]["floor"].get<double>(), 200.);
+  EXPECT_EQ(s["health_check_interval_steps"].get<int>(), 20);
+  for (const char *f : {"log.txt",
+                        "parameters.prm",
+                        "ledger.csv",
+                        "thermal.csv",
+                        "mould_probes.csv",
+                        "particles.pvd",
+                        "mould.pvd",
+                        "particles_00000.vtu",
+                        "mould_00000.vtu"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  const std::string log = slurp(out + "/log.txt");
+  EXPECT_NE(log.find("fill time"), std::string::npos) << log;
+  EXPECT_NE(log.find("energy ledger"), std::string::npos) << log;
+  EXPECT_NE(log.find("peak mould temperatures"), std::string::npos) << log;
+  // The fill fraction series: header and rising values.
+  const std::string ledger = slurp(out + "/ledger.csv");
+  EXPECT_NE(ledger.find("fill_fraction"), std::string::npos);
+}
+
+// (b) A run that goes wrong stops: a sound speed of 0.05 m/s with 10 ms
+// steps lets a water column fall through the tank floor. Exit 1, status
+// "failed", and the diagnostic (step, particle id, what) in the log and
+// summary.json.
+TEST(RunCases, LeakOrNanStopsTheRunWithADiagnostic)
+{
+  const std::string dir = fresh_directory("run_leak");
+  write_text(dir + "/case.prm",
+             "set Dimension = 2\nset Case name = leak\n"
+             "subsection Time\n  set End time = 1\n  set Time step = 0.01\nend\n"
+             "subsection Output\n  set Interval = 0.5\n"
+             "  set Probe interval = 0.1\nend\n"
+             "subsection Geometry\n  set Particle spacing = 0.002\n"
+             "  set Container boxes = 0,0 : 0.04,0.04\n"
+             "  set Fluid boxes = 0,0 : 0.02,0.03\nend\n"
+             "subsection Flow\n  set Sound speed = 0.05\n"
+             "  set CFL acoustic = 0.5\n  set CFL force = 0.5\nend\n");
+  const auto r = run_sphcast("run case.prm --output out", dir);
+  EXPECT_EQ(r.exit_status, 1) << r.out << r.err;
+  const std::string out = dir + "/out";
+  const auto        s   = read_summary(out);
+  EXPECT_EQ(s["status"], "failed");
+  ASSERT_TRUE(s.contains("failure"));
+  const std::string f = s["failure"];
+  EXPECT_NE(f.find("step "), std::string::npos) << f;
+  EXPECT_NE(f.find("particle "), std::string::npos) << f;
+  EXPECT_TRUE(f.find("left the mould") != std::string::npos ||
+              f.find("non-finite") != std::string::npos)
+    << f;
+  EXPECT_LT(s["end_time_s"].get<double>(), 1.);
+  const std::string log = slurp(out + "/log.txt");
+  EXPECT_NE(log.find("run stopped: " + f), std::string::npos) << log;
+  EXPECT_NE(r.out.find("run stopped"), std::string::npos) << r.out;
+}
+
+// The casting cases of input/ read, build their melt scene, mould and
+// coupling, and write their first output (End time = 0: no step).
+class CastingCase : public ::testing::TestWithParam<const char *>
+{};
+
+TEST_P(CastingCase, BuildsFromInput)
+{
+  const std::string name = GetParam();
+  const std::string dir  = fresh_directory("case_" + name);
+  const auto        r    = run_sphcast("run '" SPHCAST_SOURCE_DIR "/input/" +
+                                 name +
+                                 ".prm' --output out --set 'Time/End time=0'",
+                               dir);
+  ASSERT_EQ(r.exit_status, 0) << r.out << r.err;
+  const auto s = read_summary(dir + "/out");
+  EXPECT_EQ(s["case"], name);
+  EXPECT_GT(s["mould_dofs"].get<long>(), 1000);
+  EXPECT_GT(s["particles"].get<long>(), 100);
+  EXPECT_TRUE(s["physics"].dump().find("coupling") != std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/mould_00000.vtu"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Input,
+                         CastingCase,
+                         ::testing::Values("gravity_plate_2d",
+                                           "gravity_plate_3d",
+                                           "hpdc_die_2d",
+                                           "hpdc_die_3d"));
