@@ -1,9 +1,8 @@
 #include "coupling_parameters.h"
 
-#include <sphcast/common/input_error.h>
-
 #include <cmath>
 #include <limits>
+#include <sphcast/common/input_error.h>
 #include <sstream>
 
 namespace sphcast
@@ -83,12 +82,12 @@ namespace sphcast
     coupling::CouplingSettings s;
     prm.enter_subsection("Coupling");
     s.sph_steps_per_coupling_step = prm.get_integer("Sub-steps");
-    s.scheme = prm.get("Scheme") == "Implicit" ?
-                 coupling::CouplingScheme::implicit_fixed_point :
-                 coupling::CouplingScheme::explicit_staggered;
-    s.relaxation     = prm.get_double("Relaxation");
-    s.max_iterations = prm.get_integer("Max iterations");
-    s.tolerance      = prm.get_double("Tolerance");
+    s.scheme                      = prm.get("Scheme") == "Implicit" ?
+                                      coupling::CouplingScheme::implicit_fixed_point :
+                                      coupling::CouplingScheme::explicit_staggered;
+    s.relaxation                  = prm.get_double("Relaxation");
+    s.max_iterations              = prm.get_integer("Max iterations");
+    s.tolerance                   = prm.get_double("Tolerance");
     if (!(s.relaxation > 0.))
       {
         prm.leave_subsection();
@@ -129,7 +128,8 @@ namespace sphcast
             if (colon == std::string::npos)
               {
                 h = std::stod(entry, &used);
-                if (used != entry.size() || !s.heat_transfer_coefficient.empty())
+                if (used != entry.size() ||
+                    !s.heat_transfer_coefficient.empty())
                   throw std::invalid_argument(entry);
               }
             else
@@ -143,7 +143,10 @@ namespace sphcast
                   throw std::invalid_argument(entry);
               }
             if (!(h > 0.) || !std::isfinite(h))
-              throw InputError(file, name, "h = " + entry + " is not > 0", allowed);
+              throw InputError(file,
+                               name,
+                               "h = " + entry + " is not > 0",
+                               allowed);
             if (!s.heat_transfer_coefficient.empty() &&
                 !(t > s.heat_transfer_coefficient.back().first))
               throw InputError(file, name, "times must ascend", allowed);
@@ -151,11 +154,17 @@ namespace sphcast
           }
         catch (const std::invalid_argument &)
           {
-            throw InputError(file, name, "'" + text + "' cannot be read", allowed);
+            throw InputError(file,
+                             name,
+                             "'" + text + "' cannot be read",
+                             allowed);
           }
         catch (const std::out_of_range &)
           {
-            throw InputError(file, name, "'" + text + "' is out of range", allowed);
+            throw InputError(file,
+                             name,
+                             "'" + text + "' is out of range",
+                             allowed);
           }
       }
     if (s.heat_transfer_coefficient.empty())

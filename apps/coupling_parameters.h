@@ -1,12 +1,10 @@
 #ifndef sphcast_apps_coupling_parameters_h
 #define sphcast_apps_coupling_parameters_h
 
+#include <deal.II/base/parameter_handler.h>
 #include <sphcast/coupling/melt_mould_coupling.h>
 #include <sphcast/fem/mould_settings.h>
 #include <sphcast/sph/scene_settings.h>
-
-#include <deal.II/base/parameter_handler.h>
-
 #include <string>
 
 namespace sphcast

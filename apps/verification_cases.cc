@@ -9,22 +9,18 @@
 #include "heat_parameters.h"
 #include "sph_parameters.h"
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deal.II/base/mpi.h>
+#include <iomanip>
+#include <limits>
+#include <memory>
 #include <sphcast/coupling/melt_mould_coupling.h>
 #include <sphcast/fem/mould_settings.h>
 #include <sphcast/fem/mould_solver.h>
 #include <sphcast/sph/heat_physics_module.h>
 #include <sphcast/sph/simulation.h>
-
-#include <deal.II/base/mpi.h>
-
-#include <chrono>
-#include <cstdlib>
-#include <iostream>
-#include <algorithm>
-#include <cmath>
-#include <iomanip>
-#include <limits>
-#include <memory>
 #include <sstream>
 
 namespace sphcast
@@ -47,8 +43,8 @@ namespace sphcast
       {
         declare_case_parameters(prm, CaseKind::run);
         prm.parse_input_from_string(text, name);
-        sph::SceneSettings scene = parse_sph_parameters(prm, name);
-        scene.dimension          = 2;
+        sph::SceneSettings scene     = parse_sph_parameters(prm, name);
+        scene.dimension              = 2;
         const sph::HeatSettings heat = parse_heat_parameters(prm, name);
         scene.heat_enabled           = true;
         scene.solidification_enabled = heat.solidification.enabled;
@@ -57,7 +53,7 @@ namespace sphcast
         mould_settings = fem::parse_mould_parameters(prm, name, false);
         check_coupling_settings(cs, scene, mould_settings, name);
 
-        simulation = std::make_unique<sph::Simulation<2>>(scene);
+        simulation  = std::make_unique<sph::Simulation<2>>(scene);
         heat_module = std::make_shared<sph::HeatPhysicsModule<2>>(heat);
         // The solver exists once the module is added; the coupling is then
         // the only path between melt and mould.
@@ -66,8 +62,8 @@ namespace sphcast
                                             sph::ThermalWallType::adiabatic,
                                             0.);
         // The coupling is serial in MPI: every rank runs the whole case.
-        mould = std::make_unique<fem::MouldSolver<2>>(mould_settings,
-                                                      MPI_COMM_SELF);
+        mould =
+          std::make_unique<fem::MouldSolver<2>>(mould_settings, MPI_COMM_SELF);
         coupler = std::make_unique<coupling::MeltMouldCoupling<2>>(
           *simulation, heat_module, *mould, cs, &mould_settings);
       }
@@ -95,9 +91,9 @@ namespace sphcast
       double
       mould_surface_temperature() const
       {
-        const auto T = mould->interface_temperatures();
-        const auto &w = mould->interface_weights();
-        double     sum = 0., area = 0.;
+        const auto  T   = mould->interface_temperatures();
+        const auto &w   = mould->interface_weights();
+        double      sum = 0., area = 0.;
         for (std::size_t q = 0; q < T.size(); ++q)
           {
             sum += w[q] * T[q];
@@ -157,16 +153,16 @@ namespace sphcast
                 const double       end_time)
     {
       // The cell list needs a period of at least three support radii.
-      const double W = 8 * dp;
-      const double D = mould_depth;
+      const double       W = 8 * dp;
+      const double       D = mould_depth;
       std::ostringstream t;
       t << "set Dimension = 2\nset Case name = " << name << "\n"
         << "subsection Geometry\n"
         << "  set Particle spacing = " << num(dp) << "\n"
         << "  set Fluid boxes = 0," << num(D) << " : " << num(W) << ","
         << num(D + melt_height) << "\n"
-        << "  set Solid boxes = 0," << num(D - 3 * dp) << " : " << num(W)
-        << "," << num(D) << "\n"
+        << "  set Solid boxes = 0," << num(D - 3 * dp) << " : " << num(W) << ","
+        << num(D) << "\n"
         << "  set Domain = 0," << num(D - 4 * dp) << " : " << num(W) << ","
         << num(D + melt_height + dp) << "\n"
         << "  set Periodic = x\n"
@@ -237,12 +233,11 @@ namespace sphcast
       // sqrt(alpha t) is resolved by them: compare once it spans 2 dp (and
       // after the first fifth of the run). Before that the SPH flux runs
       // ahead of the exact 1/sqrt(t) (docs/verification.md).
-      const double alpha_mould =
-        mould_body.k / (mould_body.rho * mould_body.c);
+      const double alpha_mould = mould_body.k / (mould_body.rho * mould_body.c);
       const double compare_from =
         std::max(0.2 * end_time, 4. * dp * dp / alpha_mould);
-      double       worst_flux = 0., worst_flux_time = 0.;
-      double       flux_value = 0., flux_reference = 0.;
+      double worst_flux = 0., worst_flux_time = 0.;
+      double flux_value = 0., flux_reference = 0.;
       while (scene.coupler->time() < end_time)
         {
           const double t0 = scene.coupler->time();
@@ -252,7 +247,7 @@ namespace sphcast
           // discretisation (a few coupling steps) is over.
           if (t0 >= compare_from)
             {
-              const double q    = scene.coupler->last_interface_heat_rate() / area;
+              const double q = scene.coupler->last_interface_heat_rate() / area;
               const double qref = exact_mean_flux(t0, t1);
               const double err  = std::abs(q - qref) / std::abs(qref);
               if (err >= worst_flux)
@@ -277,38 +272,43 @@ namespace sphcast
                                     Ts_ref,
                                     std::abs(Ts - Ts_ref) / std::abs(dT),
                                     0.01));
-      rows.push_back(measured_check(
-        name,
-        "interface heat flux [W/m^2], worst step from t = " +
-          num(std::round(compare_from * 1000) / 1000) + " s (at " +
-          num(std::round(worst_flux_time * 1000) / 1000) + " s)",
-        flux_value,
-        flux_reference,
-        worst_flux,
-        0.03));
-      rows.push_back(measured_check(name,
-                                    "energy ledger, worst coupling step [-]",
-                                    scene.coupler->ledger().max_step_relative_error(),
-                                    0.,
-                                    scene.coupler->ledger().max_step_relative_error(),
-                                    1e-10));
+      rows.push_back(
+        measured_check(name,
+                       "interface heat flux [W/m^2], worst step from t = " +
+                         num(std::round(compare_from * 1000) / 1000) +
+                         " s (at " +
+                         num(std::round(worst_flux_time * 1000) / 1000) + " s)",
+                       flux_value,
+                       flux_reference,
+                       worst_flux,
+                       0.03));
+      rows.push_back(
+        measured_check(name,
+                       "energy ledger, worst coupling step [-]",
+                       scene.coupler->ledger().max_step_relative_error(),
+                       0.,
+                       scene.coupler->ledger().max_step_relative_error(),
+                       1e-10));
       return rows;
     }
 
-    /// Largest zig-zag of a time series: over every turning point, the
-    /// smaller of the two steps around it [same unit]. A smooth history
-    /// turns only where it is flat, so both steps are small there (a
-    /// physical peak sampled every Dt: its curvature times Dt^2); the
-    /// staggered coupling's overshoot turns with a full step on both sides.
+    /// Amplitude of the zig-zag in a time series that starts at the
+    /// initial value: over every step b whose direction differs from both
+    /// its neighbours a and c, the smallest of |a|, |b|, |c| [same unit].
+    /// A physical peak, however coarsely sampled, turns once (a, then b
+    /// and c the other way) and counts nothing; an overshooting or unstable
+    /// staggered coupling turns back and forth.
     double
     oscillation(const std::vector<double> &v)
     {
       double worst = 0.;
-      for (std::size_t n = 1; n + 1 < v.size(); ++n)
+      for (std::size_t n = 3; n < v.size(); ++n)
         {
-          const double a = v[n] - v[n - 1], b = v[n + 1] - v[n];
-          if (a * b < 0.)
-            worst = std::max(worst, std::min(std::abs(a), std::abs(b)));
+          const double a = v[n - 2] - v[n - 3], b = v[n - 1] - v[n - 2],
+                       c = v[n] - v[n - 1];
+          if (a * b < 0. && b * c < 0.)
+            worst = std::max(worst,
+                             std::min({std::abs(a), std::abs(b), std::abs(c)}));
         }
       return worst;
     }
@@ -321,11 +321,11 @@ namespace sphcast
       unsigned    cells_x = 1, cells_y = 20, sub_steps = 5;
       double      melt_celsius = 700., mould_celsius = 200.;
       Body        melt{90., 2400., 1100., 700.};
-      std::string htc = "inf";
+      std::string htc    = "inf";
       std::string scheme = "Explicit";
       /// Extra solid boxes (a lid) and the heat module's thermal wall.
       std::string solid_above;
-      std::string wall_type = "Adiabatic";
+      std::string wall_type    = "Adiabatic";
       double      wall_celsius = 200.;
       /// Mould materials, boundaries and material boxes (prm text).
       std::string mould_materials;
@@ -436,9 +436,9 @@ namespace sphcast
                            num(T2) + "\n  end\n";
       CoupledScene scene(name, c.text(name));
 
-      const double R1 = melt_height / c.melt.k;
-      const double Rh = std::isinf(htc) ? 0. : 1. / htc;
-      const double R2 = mould_depth / mould_body.k;
+      const double R1     = melt_height / c.melt.k;
+      const double Rh     = std::isinf(htc) ? 0. : 1. / htc;
+      const double R2     = mould_depth / mould_body.k;
       const double q_ref  = (T1 - T2) / (R1 + Rh + R2);
       const double Ti_ref = T2 + q_ref * R2;
       const double area   = scene.interface_area();
@@ -465,20 +465,17 @@ namespace sphcast
         n_lid,
         std::abs(scene.coupler->n_other_wall_particles() - n_lid),
         0.));
-      rows.push_back(measured_check(
-        name,
-        "steady interface temperature [°C] at t = " +
-          num(std::round(scene.coupler->time() * 100) / 100) +
-          " s (error / (T1 - T2))",
-        Ti,
-        Ti_ref,
-        std::abs(Ti - Ti_ref) / (T1 - T2),
-        0.01));
-      rows.push_back(relative_check(name,
-                                    "steady interface heat flux [W/m^2]",
-                                    q,
-                                    q_ref,
-                                    0.02));
+      rows.push_back(
+        measured_check(name,
+                       "steady interface temperature [°C] at t = " +
+                         num(std::round(scene.coupler->time() * 100) / 100) +
+                         " s (error / (T1 - T2))",
+                       Ti,
+                       Ti_ref,
+                       std::abs(Ti - Ti_ref) / (T1 - T2),
+                       0.01));
+      rows.push_back(relative_check(
+        name, "steady interface heat flux [W/m^2]", q, q_ref, 0.02));
       rows.push_back(measured_check(
         name,
         "steadiness: interface temperature change over the last tenth "
@@ -487,13 +484,13 @@ namespace sphcast
         0.,
         drift / (T1 - T2),
         1e-3));
-      rows.push_back(measured_check(
-        name,
-        "energy ledger, worst coupling step [-]",
-        scene.coupler->ledger().max_step_relative_error(),
-        0.,
-        scene.coupler->ledger().max_step_relative_error(),
-        1e-10));
+      rows.push_back(
+        measured_check(name,
+                       "energy ledger, worst coupling step [-]",
+                       scene.coupler->ledger().max_step_relative_error(),
+                       0.,
+                       scene.coupler->ledger().max_step_relative_error(),
+                       1e-10));
       return rows;
     }
 
@@ -558,14 +555,14 @@ namespace sphcast
         << "end\n";
       CoupledScene scene(name, t.str());
 
-      const auto &points = scene.mould->interface_points();
+      const auto  &points = scene.mould->interface_points();
       const double h      = scene.simulation->smoothing_length();
       // A wall particle deposits into its nearest interface point and sits
       // at most ~2.5 dp behind the surface; it takes heat only from melt
       // within 2h. So melt farther than 2h + 3 dp plus the point spacing
       // from a point can never heat it.
-      const double spacing = 1e-3 / cells_per_mm;
-      const double reach   = 2 * h + 3 * dp + spacing;
+      const double        spacing = 1e-3 / cells_per_mm;
+      const double        reach   = 2 * h + 3 * dp + spacing;
       std::vector<double> closest(points.size(),
                                   std::numeric_limits<double>::infinity());
       // Per step: the interface closure where the step exchanges enough
@@ -574,7 +571,7 @@ namespace sphcast
       // stored energy): H ~ 1e6 J/kg and T ~ 500 K are doubles, so each
       // sub-step rounds a particle's m H at ~1e-16 of itself.
       const coupling::EnergyLedger &ledger = scene.coupler->ledger();
-      double worst_resolved = 0., worst_closure_floor = 0., worst_mould = 0.;
+      double   worst_resolved = 0., worst_closure_floor = 0., worst_mould = 0.;
       unsigned n_resolved = 0;
       while (scene.coupler->time() < end_time)
         {
@@ -595,9 +592,9 @@ namespace sphcast
           worst_closure_floor =
             std::max(worst_closure_floor,
                      ledger.last_step_interface_mismatch() / melt_content);
-          worst_mould = std::max(worst_mould,
-                                 ledger.last_step_absolute_error() /
-                                   mould_content);
+          worst_mould =
+            std::max(worst_mould,
+                     ledger.last_step_absolute_error() / mould_content);
           const auto &p = scene.simulation->particles();
           for (std::size_t q = 0; q < points.size(); ++q)
             for (std::size_t i = 0; i < p.n_particles(); ++i)
@@ -609,8 +606,8 @@ namespace sphcast
                     std::min(closest[q], std::sqrt(dx * dx + dy * dy));
                 }
         }
-      const auto &heat = scene.coupler->interface_heat_by_point();
-      const auto  T    = scene.mould->interface_temperatures();
+      const auto &heat     = scene.coupler->interface_heat_by_point();
+      const auto  T        = scene.mould->interface_temperatures();
       double      dry_heat = 0., wet_rise = 0., wet_weight = 0.;
       unsigned    n_dry = 0, n_far = 0;
       for (std::size_t q = 0; q < points.size(); ++q)
@@ -653,14 +650,15 @@ namespace sphcast
         0.,
         n_resolved > 0 ? worst_resolved : 1.,
         1e-10));
-      rows.push_back(measured_check(
-        name,
-        "melt loss = heat deposited, every one of " + num(ledger.n_steps()) +
-          " steps: |loss - deposited| / melt enthalpy [-]",
-        worst_closure_floor,
-        0.,
-        worst_closure_floor,
-        1e-14));
+      rows.push_back(
+        measured_check(name,
+                       "melt loss = heat deposited, every one of " +
+                         num(ledger.n_steps()) +
+                         " steps: |loss - deposited| / melt enthalpy [-]",
+                       worst_closure_floor,
+                       0.,
+                       worst_closure_floor,
+                       1e-14));
       rows.push_back(measured_check(
         name,
         "energy ledger with the mould's stored energy, every step: "
@@ -683,14 +681,14 @@ namespace sphcast
         0.,
         n_dry > 0 ? dry_heat : 1.,
         0.));
-      rows.push_back(measured_check(
-        name,
-        "mould surface temperature change at the " + num(n_far) +
-          " points 5 mm from any heated one [K]",
-        far_change,
-        0.,
-        n_far > 0 ? far_change : 1.,
-        0.01));
+      rows.push_back(measured_check(name,
+                                    "mould surface temperature change at the " +
+                                      num(n_far) +
+                                      " points 5 mm from any heated one [K]",
+                                    far_change,
+                                    0.,
+                                    n_far > 0 ? far_change : 1.,
+                                    0.01));
       // Wetted points heat up by the contact temperature's share: with h =
       // 5000 the surface rises by tens of K in 0.1 s; 10 K shows the heat
       // went where the melt is.
@@ -708,12 +706,12 @@ namespace sphcast
     /// Result of one run of the chill scene.
     struct ChillRun
     {
-      double osc_copper = 0., osc_sand = 0.;
-      double T_copper = 0., T_sand = 0.;
-      double ledger = 0.;
-      unsigned int unconverged = 0, max_iterations = 0, steps = 0;
-      double mean_iterations = 0.;
-      double wall_s = 0.;
+      double              osc_copper = 0., osc_sand = 0.;
+      double              T_copper = 0., T_sand = 0.;
+      double              ledger      = 0.;
+      unsigned int        unconverged = 0, max_iterations = 0, steps = 0;
+      double              mean_iterations = 0.;
+      double              wall_s          = 0.;
       std::vector<double> T_copper_history, T_sand_history;
     };
 
@@ -732,17 +730,17 @@ namespace sphcast
               const unsigned int sub_steps,
               const double       end_time)
     {
-      const auto   t0 = std::chrono::steady_clock::now();
-      SlabOnBlock  c;
-      c.dp          = dp;
-      c.width       = 16 * dp;
-      c.melt_height = 0.02;
-      c.depth       = 0.01;
-      c.cells_x     = 16;
-      c.cells_y     = cells_y;
-      c.sub_steps   = sub_steps;
-      c.htc         = "1e5";
-      c.scheme      = scheme;
+      const auto  t0 = std::chrono::steady_clock::now();
+      SlabOnBlock c;
+      c.dp             = dp;
+      c.width          = 16 * dp;
+      c.melt_height    = 0.02;
+      c.depth          = 0.01;
+      c.cells_x        = 16;
+      c.cells_y        = cells_y;
+      c.sub_steps      = sub_steps;
+      c.htc            = "1e5";
+      c.scheme         = scheme;
       c.mould_celsius  = 20.;
       c.material_boxes = "chill: 0, 0, " + num(8 * dp) + ", 0.01";
       c.mould_materials =
@@ -751,17 +749,24 @@ namespace sphcast
         material_section(1, "sand_0.6", Body{0.6, 1600., 900., 20.}) +
         material_section(2, "copper_chill", Body{390., 8900., 385., 20.});
       CoupledScene scene(name, c.text(name));
-      const double half = 8 * dp;
-      std::vector<double> Tc, Ts;
+      const double half        = 8 * dp;
+      auto         copper_side = [&](const std::array<double, 2> &x) {
+        return x[0] < half;
+      };
+      auto sand_side = [&](const std::array<double, 2> &x) {
+        return x[0] > half;
+      };
+      // The histories start at the initial state, so that an overshoot on
+      // the first step counts as a turn.
+      std::vector<double> Tc{scene.mould_surface_temperature(copper_side)};
+      std::vector<double> Ts{scene.mould_surface_temperature(sand_side)};
       ChillRun            r;
       unsigned long       iterations = 0;
       while (scene.coupler->time() < end_time)
         {
           scene.coupler->step();
-          Tc.push_back(scene.mould_surface_temperature(
-            [&](const std::array<double, 2> &x) { return x[0] < half; }));
-          Ts.push_back(scene.mould_surface_temperature(
-            [&](const std::array<double, 2> &x) { return x[0] > half; }));
+          Tc.push_back(scene.mould_surface_temperature(copper_side));
+          Ts.push_back(scene.mould_surface_temperature(sand_side));
           iterations += scene.coupler->last_iterations();
           r.max_iterations =
             std::max(r.max_iterations, scene.coupler->last_iterations());
@@ -771,18 +776,136 @@ namespace sphcast
         }
       r.T_copper_history = Tc;
       r.T_sand_history   = Ts;
-      r.steps           = Tc.size();
-      r.osc_copper      = oscillation(Tc);
-      r.osc_sand        = oscillation(Ts);
-      r.T_copper        = Tc.back() - 273.15;
-      r.T_sand          = Ts.back() - 273.15;
-      r.ledger          = scene.coupler->ledger().max_step_relative_error();
-      r.unconverged     = scene.coupler->n_unconverged_steps();
-      r.mean_iterations = static_cast<double>(iterations) / r.steps;
-      r.wall_s = std::chrono::duration<double>(
-                   std::chrono::steady_clock::now() - t0)
-                   .count();
+      r.steps            = Tc.size() - 1;
+      r.osc_copper       = oscillation(Tc);
+      r.osc_sand         = oscillation(Ts);
+      r.T_copper         = Tc.back() - 273.15;
+      r.T_sand           = Ts.back() - 273.15;
+      r.ledger           = scene.coupler->ledger().max_step_relative_error();
+      r.unconverged      = scene.coupler->n_unconverged_steps();
+      r.mean_iterations  = static_cast<double>(iterations) / r.steps;
+      r.wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+          .count();
       return r;
+    }
+
+    /**
+     * The hard interface (issue 6): copper chill beside sand under the melt
+     * through h = 1e5 W/(m^2 K). Explicit coupling at K_ok sub-steps (a
+     * coupling step below the measured limit), explicit at K_big (beyond
+     * it: the chill's surface temperature overshoots and zig-zags), and the
+     * implicit scheme at K_big, which must be free of that zig-zag and
+     * agree with the explicit run at K_ok. tau_h = 1/b^2, b = h (1/e_melt +
+     * 1/e_copper), is the analytic time scale of the copper interface.
+     */
+    std::vector<VerificationCheck>
+    chill_case(const std::string &name,
+               const double       dp,
+               const unsigned int cells_y,
+               const unsigned int K_ok,
+               const unsigned int K_big,
+               const double       end_time)
+    {
+      const Body   melt{90., 2400., 1100., 700.};
+      const Body   copper{390., 8900., 385., 20.};
+      const double b =
+        1e5 * (1. / melt.effusivity() + 1. / copper.effusivity());
+      const double tau_h = 1. / (b * b);
+      // The SPH step of this scene: 0.1 h^2/alpha of the melt.
+      const double   h  = 1.3 * dp;
+      const double   dt = 0.1 * h * h * melt.rho * melt.c / melt.k;
+      const ChillRun ok =
+        chill_run(name, "Explicit", dp, cells_y, K_ok, end_time);
+      const ChillRun big =
+        chill_run(name, "Explicit", dp, cells_y, K_big, end_time);
+      const ChillRun imp =
+        chill_run(name, "Implicit", dp, cells_y, K_big, end_time);
+      auto dt_text = [&](const unsigned K) {
+        return "K = " + num(K) +
+               ", Dt = " + num(std::round(K * dt / tau_h * 10) / 10) + " tau_h";
+      };
+      const double dT = 700. - 20.;
+
+      std::vector<VerificationCheck> rows;
+      rows.push_back(
+        measured_check(name,
+                       "explicit, " + dt_text(K_ok) +
+                         ": zig-zag of the chill's surface temperature [K]",
+                       ok.osc_copper,
+                       0.,
+                       ok.osc_copper,
+                       1.));
+      rows.push_back(
+        measured_check(name,
+                       "explicit, " + dt_text(K_ok) +
+                         ": zig-zag of the sand's surface temperature [K]",
+                       ok.osc_sand,
+                       0.,
+                       ok.osc_sand,
+                       1.));
+      // The case must be stiff for the next rows to mean anything.
+      rows.push_back(
+        measured_check(name,
+                       "explicit, " + dt_text(K_big) +
+                         ": the chill's surface zig-zags (must exceed 1 K)",
+                       big.osc_copper,
+                       1.,
+                       big.osc_copper > 1. ? 0. : 1.,
+                       0.));
+      rows.push_back(
+        measured_check(name,
+                       "implicit, " + dt_text(K_big) +
+                         ": zig-zag of the chill's surface temperature [K]",
+                       imp.osc_copper,
+                       0.,
+                       imp.osc_copper,
+                       1.));
+      rows.push_back(
+        measured_check(name,
+                       "implicit, " + dt_text(K_big) +
+                         ": zig-zag of the sand's surface temperature [K]",
+                       imp.osc_sand,
+                       0.,
+                       imp.osc_sand,
+                       1.));
+      rows.push_back(
+        measured_check(name,
+                       "implicit: coupling steps not converged to 1e-3 K in 50 "
+                       "iterations (mean " +
+                         num(std::round(imp.mean_iterations * 10) / 10) +
+                         ", max " + num(imp.max_iterations) + ")",
+                       imp.unconverged,
+                       0.,
+                       imp.unconverged,
+                       0.));
+      rows.push_back(
+        measured_check(name,
+                       "implicit at K = " + num(K_big) +
+                         " against explicit at K = " + num(K_ok) +
+                         ": chill surface at t = " + num(end_time) +
+                         " s [°C] (error / (T1 - T2))",
+                       imp.T_copper,
+                       ok.T_copper,
+                       std::abs(imp.T_copper - ok.T_copper) / dT,
+                       0.01));
+      rows.push_back(measured_check(name,
+                                    "implicit at K = " + num(K_big) +
+                                      " against explicit at K = " + num(K_ok) +
+                                      ": sand surface at t = " + num(end_time) +
+                                      " s [°C] (error / (T1 - T2))",
+                                    imp.T_sand,
+                                    ok.T_sand,
+                                    std::abs(imp.T_sand - ok.T_sand) / dT,
+                                    0.01));
+      rows.push_back(measured_check(name,
+                                    "implicit: energy ledger, worst coupling "
+                                    "step [-]",
+                                    imp.ledger,
+                                    0.,
+                                    imp.ledger,
+                                    1e-10));
+      return rows;
     }
 
     const Body a356_liquid{90., 2400., 1100., 700.};
@@ -867,20 +990,16 @@ namespace sphcast
                         0.06);
        }});
     cases.push_back(
-      {"zz_chill_sweep",
-       "sweep",
+      {"coupled_chill_sand_htc1e5",
+       "Copper chill beside sand under A356 through h = 1e5 W/(m^2 K): "
+       "explicit limit and the implicit scheme",
        [](const bool quick) {
-         std::vector<VerificationCheck> rows;
-         const bool fine = std::getenv("SWEEP_FINE") != nullptr;
-         for (const unsigned K : fine ? std::vector<unsigned>{40u, 60u, 80u, 100u, 120u, 160u, 200u} : std::vector<unsigned>{20u, 25u, 30u, 35u, 40u, 50u, 1000u, 2000u})
-           for (const std::string scheme : {"Explicit"})
-             {
-               const ChillRun r = chill_run("zz", scheme, fine ? 2.5e-4 : 5e-4, fine ? 100 : 50, K, fine ? 1.5 : (K >= 1000 ? 12. : 3.0));
-               if (std::getenv("SWEEP_HIST") && K >= 1000) { std::cerr << scheme << " K=" << K << " Cu:"; for (std::size_t n = 0; n < std::min<std::size_t>(r.steps, 30); ++n) std::cerr << " " << std::round((r.T_copper_history[n]-273.15)*10)/10; std::cerr << "\n  sand:"; for (std::size_t n = 0; n < std::min<std::size_t>(r.steps, 30); ++n) std::cerr << " " << std::round((r.T_sand_history[n]-273.15)*10)/10; std::cerr << "\n"; }
-               rows.push_back(measured_check("zz", scheme + " K=" + num(K) + " osc_cu T_cu=" + num(r.T_copper) + " it=" + num(r.mean_iterations) + " wall=" + num(r.wall_s), r.osc_copper, 0, 0, 1));
-               rows.push_back(measured_check("zz", scheme + " K=" + num(K) + " osc_sand T_sand=" + num(r.T_sand) + " unconv=" + num(r.unconverged) + " steps=" + num(r.steps), r.osc_sand, 0, 0, 1));
-             }
-         return rows;
+         return chill_case("coupled_chill_sand_htc1e5",
+                           quick ? 5e-4 : 2.5e-4,
+                           quick ? 50 : 100,
+                           quick ? 20 : 40,
+                           quick ? 50 : 200,
+                           quick ? 2. : 1.);
        }});
     return cases;
   }

@@ -1,9 +1,8 @@
 #ifndef sphcast_apps_verification_cases_h
 #define sphcast_apps_verification_cases_h
 
-#include <sphcast/common/verification.h>
-
 #include <functional>
+#include <sphcast/common/verification.h>
 #include <string>
 #include <vector>
 
@@ -16,8 +15,8 @@ namespace sphcast
    */
   struct VerificationCase
   {
-    std::string name;
-    std::string description;
+    std::string                                               name;
+    std::string                                               description;
     std::function<std::vector<VerificationCheck>(bool quick)> run;
   };
 

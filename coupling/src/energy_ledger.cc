@@ -1,7 +1,6 @@
-#include <sphcast/coupling/energy_ledger.h>
-
 #include <algorithm>
 #include <cmath>
+#include <sphcast/coupling/energy_ledger.h>
 
 namespace sphcast
 {
@@ -30,15 +29,15 @@ namespace sphcast
     void
     EnergyLedger::start(const double melt_energy, const double mould_energy)
     {
-      melt_start       = melt_energy;
-      mould_start      = mould_energy;
-      melt_total       = 0.;
-      mould_total      = 0.;
-      total_outer_loss        = 0.;
-      max_step_error          = 0.;
-      max_step_abs_error      = 0.;
-      max_interface_error     = 0.;
-      steps                   = 0;
+      melt_start          = melt_energy;
+      mould_start         = mould_energy;
+      melt_total          = 0.;
+      mould_total         = 0.;
+      total_outer_loss    = 0.;
+      max_step_error      = 0.;
+      max_step_abs_error  = 0.;
+      max_interface_error = 0.;
+      steps               = 0;
     }
 
     double
@@ -52,7 +51,8 @@ namespace sphcast
       melt_total += melt_change;
       mould_total += mould_change;
       total_outer_loss += outer_heat_loss;
-      max_step_error = std::max(max_step_error, std::isfinite(e) ? e : INFINITY);
+      max_step_error =
+        std::max(max_step_error, std::isfinite(e) ? e : INFINITY);
       const double a = std::abs(melt_change + mould_change + outer_heat_loss);
       max_step_abs_error =
         std::max(max_step_abs_error, std::isfinite(a) ? a : INFINITY);

@@ -1,8 +1,7 @@
-#include <sphcast/coupling/melt_mould_coupling.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sphcast/coupling/melt_mould_coupling.h>
 #include <stdexcept>
 
 namespace sphcast
@@ -89,25 +88,15 @@ namespace sphcast
       // its nearest interface point and within reach of it lies in the
       // mould (or a fraction of a spacing outside its mesh, at a corner).
       // The reach allows for the lateral offset to the nearest face
-      // quadrature point: half the largest gap between neighbouring points.
-      const double dp = sim.particle_spacing();
-      double       half_gap = 0.;
-      for (unsigned int q = 0; q < points.size(); ++q)
-        {
-          double d2_min = std::numeric_limits<double>::infinity();
-          for (unsigned int r = 0; r < points.size(); ++r)
-            if (r != q)
-              {
-                double d2 = 0.;
-                for (int d = 0; d < dim; ++d)
-                  d2 += (points[q][d] - points[r][d]) *
-                        (points[q][d] - points[r][d]);
-                d2_min = std::min(d2_min, d2);
-              }
-          if (std::isfinite(d2_min))
-            half_gap = std::max(half_gap, 0.5 * std::sqrt(d2_min));
-        }
-      const double reach = 2. * sim.smoothing_length() + dp + half_gap;
+      // quadrature point, at most the face size, which the point's weight
+      // bounds (its share of the face: length in 2D, area in 3D); O(n),
+      // where the nearest-neighbour gaps between points would cost O(n^2).
+      const double dp       = sim.particle_spacing();
+      const auto  &weights  = mould.interface_weights();
+      double       face_max = 0.;
+      for (const double w : weights)
+        face_max = std::max(face_max, dim == 2 ? w : std::sqrt(w));
+      const double reach = 2. * sim.smoothing_length() + dp + face_max;
 
       std::vector<std::array<double, dim>> samples;
       std::uint64_t                        max_id = 0;
@@ -115,8 +104,8 @@ namespace sphcast
         if (p.kind[i] == sph::ParticleKind::wall &&
             p.material[i] == settings.mould_material)
           {
-            double             d2 = 0.;
-            const unsigned int q  = nearest_point(p.position[i], d2);
+            double             d2       = 0.;
+            const unsigned int q        = nearest_point(p.position[i], d2);
             double             in_front = 0.;
             for (int d = 0; d < dim; ++d)
               in_front += (p.position[i][d] - points[q][d]) * normals[q][d];
@@ -161,9 +150,8 @@ namespace sphcast
 
       if (implicit)
         {
-          trial_mould =
-            std::make_unique<fem::MouldSolver<dim>>(*mould_settings,
-                                                    MPI_COMM_SELF);
+          trial_mould = std::make_unique<fem::MouldSolver<dim>>(*mould_settings,
+                                                                MPI_COMM_SELF);
           // The support points, as set_temperature() will ask for them.
           trial_mould->set_temperature([&](const std::array<double, dim> &x) {
             if (node_index.emplace(x, node_points.size()).second)
@@ -183,11 +171,11 @@ namespace sphcast
       else
         mould.set_sample_points(samples);
 
-      exchange_module = std::make_shared<MouldWallExchange<dim>>(
-        thermal,
-        settings.mould_material,
-        sim.settings().kernel,
-        sim.particle_spacing());
+      exchange_module =
+        std::make_shared<MouldWallExchange<dim>>(thermal,
+                                                 settings.mould_material,
+                                                 sim.settings().kernel,
+                                                 sim.particle_spacing());
       exchange_module->set_heat_transfer_coefficient(
         settings.heat_transfer_coefficient);
       sim.add_module(exchange_module);
@@ -354,7 +342,7 @@ namespace sphcast
       send_mould_state(tp, T_seen, k_seen);
       exchange_module->reset_accumulated_heat();
 
-      const sph::CellList<dim>  &cells = sim.cell_list();
+      const sph::CellList<dim> &cells = sim.cell_list();
       const sph::SceneSettings &scene = sim.settings();
       double                    t     = sim.time();
       double                    Dt    = 0.;
@@ -364,7 +352,7 @@ namespace sphcast
           double dt = scene.max_time_step > 0. ?
                         scene.max_time_step :
                         std::numeric_limits<double>::infinity();
-          dt = std::min(dt, ts.time_step_limit(tp));
+          dt        = std::min(dt, ts.time_step_limit(tp));
           sph::StepContext<dim> ctx{tp,
                                     cells,
                                     scene,
@@ -401,9 +389,9 @@ namespace sphcast
     MeltMouldCoupling<dim>::advance_with(const std::vector<double> &T_seen,
                                          const std::vector<double> &k_seen)
     {
-      const double t0             = sim.time();
-      const double mould_inflow_0 = mould.boundary_heat_inflow();
-      const double mould_energy_0 = mould.stored_energy();
+      const double t0                   = sim.time();
+      const double mould_inflow_0       = mould.boundary_heat_inflow();
+      const double mould_energy_0       = mould.stored_energy();
       const sph::ThermalEnergyLedger l0 = thermal->solver().ledger();
       send_mould_state(sim.particles(), T_seen, k_seen);
       exchange_module->reset_accumulated_heat();
@@ -413,8 +401,8 @@ namespace sphcast
       // the digits the ledger checks, and so would m H_after - m H_before
       // (each product is rounded at the size of the whole enthalpy, 1e-13
       // of a particle's 2.6 kJ/m, against 4 mJ/m on the first contact).
-      const sph::Particles<dim> &p = sim.particles();
-      auto evolves = [&](const std::size_t i) {
+      const sph::Particles<dim> &p       = sim.particles();
+      auto                       evolves = [&](const std::size_t i) {
         return thermal->solver().role(p, i) == sph::ThermalRole::active;
       };
       energy_before.assign(p.next_id, 0.);

@@ -1,10 +1,9 @@
+#include <cmath>
 #include <sphcast/coupling/mould_wall_exchange.h>
 #include <sphcast/sph/heat_conduction_cleary1999.h>
 #include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
 #include <sphcast/sph/kernel_wendland1995.h>
 #include <sphcast/sph/time_table.h>
-
-#include <cmath>
 #include <stdexcept>
 
 namespace sphcast
@@ -29,9 +28,9 @@ namespace sphcast
     template <int dim>
     MouldWallExchange<dim>::MouldWallExchange(
       std::shared_ptr<const sph::HeatPhysicsModule<dim>> thermal,
-      const std::uint8_t                             mould_material,
-      const sph::KernelType                          kernel,
-      const double                                   particle_spacing)
+      const std::uint8_t                                 mould_material,
+      const sph::KernelType                              kernel,
+      const double                                       particle_spacing)
       : thermal(std::move(thermal))
       , mould_material(mould_material)
       , kernel(kernel)
@@ -71,8 +70,7 @@ namespace sphcast
 
     template <int dim>
     void
-    MouldWallExchange<dim>::set_surface_normals(
-      std::vector<sph::Vec<dim>> n)
+    MouldWallExchange<dim>::set_surface_normals(std::vector<sph::Vec<dim>> n)
     {
       normals = std::move(n);
     }
@@ -123,14 +121,14 @@ namespace sphcast
       if (rate.size() != n || heat.size() != n || k_wall.size() != n)
         throw std::logic_error("MouldWallExchange: particle count changed "
                                "without notice");
-      const double h_now = htc.empty() ?
-                             std::numeric_limits<double>::infinity() :
-                             sph::table_value(htc, ctx.time);
-      const double eta2     = 0.01 * ctx.h * ctx.h;
-      const double radius   = w.support_radius();
-      const double V_wall   = std::pow(dp, dim);
-      const bool   has_fs   = !p.solid_fraction.empty();
-      double       total    = 0.;
+      const double h_now  = htc.empty() ?
+                              std::numeric_limits<double>::infinity() :
+                              sph::table_value(htc, ctx.time);
+      const double eta2   = 0.01 * ctx.h * ctx.h;
+      const double radius = w.support_radius();
+      const double V_wall = std::pow(dp, dim);
+      const bool   has_fs = !p.solid_fraction.empty();
+      double       total  = 0.;
 
       auto melt_conductivity = [&](const std::size_t i) {
         const sph::ThermalState s{p.temperature[i],
@@ -150,9 +148,9 @@ namespace sphcast
                 i,
                 p.position,
                 radius,
-                [&](const std::size_t     j,
-                    const sph::Vec<dim>  &r_ij,
-                    const double          r) {
+                [&](const std::size_t    j,
+                    const sph::Vec<dim> &r_ij,
+                    const double         r) {
                   if (!is_mould_wall(p, j) || r == 0.)
                     return;
                   const double d_n = std::abs(sph::dot(r_ij, normals[j]));
@@ -175,9 +173,9 @@ namespace sphcast
                 i,
                 p.position,
                 radius,
-                [&](const std::size_t     j,
-                    const sph::Vec<dim>  &r_ij,
-                    const double          r) {
+                [&](const std::size_t    j,
+                    const sph::Vec<dim> &r_ij,
+                    const double         r) {
                   if (p.kind[j] == sph::ParticleKind::wall || r == 0.)
                     return;
                   const double k_j = melt_conductivity(j);

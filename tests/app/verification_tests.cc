@@ -40,3 +40,18 @@ TEST(Verification, CoupledHalfSpacesA356OnH13ThroughHtc5000)
 {
   expect_case_passes("coupled_half_spaces_a356_h13_htc5000");
 }
+
+TEST(Verification, CoupledCompositeWallA356OnH13)
+{
+  expect_case_passes("coupled_composite_wall_a356_h13");
+}
+
+TEST(Verification, CoupledFillingA356IntoH13)
+{
+  expect_case_passes("coupled_filling_a356_h13");
+}
+
+TEST(Verification, CoupledChillBesideSandThroughHtc1e5)
+{
+  expect_case_passes("coupled_chill_sand_htc1e5");
+}

@@ -150,13 +150,13 @@ namespace sphcast
     private:
       double       melt_start = 0., mould_start = 0.;
       double       melt_total = 0., mould_total = 0.;
-      double       total_outer_loss = 0.;
-      double       max_step_error   = 0.;
+      double       total_outer_loss    = 0.;
+      double       max_step_error      = 0.;
       double       max_step_abs_error  = 0.;
       double       max_interface_error = 0.;
       double       last_error = 0., last_abs_error = 0.;
       double       last_interface_mismatch = 0.;
-      unsigned int steps            = 0;
+      unsigned int steps                   = 0;
     };
   } // namespace coupling
 } // namespace sphcast

@@ -1,15 +1,14 @@
 #ifndef sphcast_coupling_melt_mould_coupling_h
 #define sphcast_coupling_melt_mould_coupling_h
 
-#include <sphcast/coupling/energy_ledger.h>
-#include <sphcast/coupling/mould_wall_exchange.h>
-#include <sphcast/fem/mould_solver.h>
-#include <sphcast/sph/simulation.h>
-#include <sphcast/sph/heat_physics_module.h>
-
 #include <array>
 #include <map>
 #include <memory>
+#include <sphcast/coupling/energy_ledger.h>
+#include <sphcast/coupling/mould_wall_exchange.h>
+#include <sphcast/fem/mould_solver.h>
+#include <sphcast/sph/heat_physics_module.h>
+#include <sphcast/sph/simulation.h>
 #include <vector>
 
 namespace sphcast
@@ -107,9 +106,9 @@ namespace sphcast
        * Wall particles of settings.mould_material become mould walls when
        * they lie in the mould: behind the mould surface at their nearest
        * interface point (less than dp/2 in front of it) and no farther from
-       * it than the kernel support 2h plus dp plus half the largest gap
-       * between neighbouring interface points. The others (a lid above the
-       * melt, walls beside the mould) are re-tagged to
+       * it than the kernel support 2h plus dp plus the largest face extent
+       * an interface point stands for (its weight; square root in 3D). The
+       * others (a lid above the melt, walls beside the mould) are re-tagged to
        * settings.other_wall_material and given the heat settings' wall type,
        * so that they act as the thermal walls the input asks for.
        *
@@ -120,10 +119,10 @@ namespace sphcast
        * The mould's boundary conditions must not depend on time (the trial
        * solver's clock runs ahead). std::invalid_argument otherwise.
        */
-      MeltMouldCoupling(sph::Simulation<dim>                         &simulation,
+      MeltMouldCoupling(sph::Simulation<dim>                        &simulation,
                         std::shared_ptr<sph::HeatPhysicsModule<dim>> thermal,
-                        fem::MouldSolver<dim>                        &mould,
-                        const CouplingSettings                       &settings,
+                        fem::MouldSolver<dim>                       &mould,
+                        const CouplingSettings                      &settings,
                         const fem::MouldSettings *mould_settings = nullptr);
 
       ~MeltMouldCoupling();
@@ -219,11 +218,11 @@ namespace sphcast
       }
 
     private:
-      sph::Simulation<dim>                         &sim;
+      sph::Simulation<dim>                        &sim;
       std::shared_ptr<sph::HeatPhysicsModule<dim>> thermal;
-      fem::MouldSolver<dim>                    &mould;
-      CouplingSettings                          settings;
-      std::shared_ptr<MouldWallExchange<dim>>   exchange_module;
+      fem::MouldSolver<dim>                       &mould;
+      CouplingSettings                             settings;
+      std::shared_ptr<MouldWallExchange<dim>>      exchange_module;
 
       /// Ids of the mould wall particles, in sample order.
       std::vector<std::uint64_t> wall_ids;
@@ -255,9 +254,9 @@ namespace sphcast
       std::vector<std::array<double, dim>> node_points;
       /// Index of each support point in node_points.
       std::map<std::array<double, dim>, std::size_t> node_index;
-      unsigned int last_iteration_count      = 0;
-      unsigned int unconverged_steps         = 0;
-      double       last_fixed_point_residual = 0.;
+      unsigned int                                   last_iteration_count = 0;
+      unsigned int                                   unconverged_steps    = 0;
+      double last_fixed_point_residual                                    = 0.;
 
       /// Push mould temperatures @p T and conductivities @p k (one per wall
       /// sample) to the mould wall particles of @p p.

@@ -1,13 +1,12 @@
 #ifndef sphcast_coupling_mould_wall_exchange_h
 #define sphcast_coupling_mould_wall_exchange_h
 
-#include <sphcast/sph/physics_module.h>
-#include <sphcast/sph/scene_settings.h>
-#include <sphcast/sph/heat_physics_module.h>
-
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <sphcast/sph/heat_physics_module.h>
+#include <sphcast/sph/physics_module.h>
+#include <sphcast/sph/scene_settings.h>
 #include <vector>
 
 namespace sphcast
@@ -45,10 +44,11 @@ namespace sphcast
        * @param kernel         the scene's kernel
        * @param particle_spacing dp [m] (a wall particle's volume is dp^dim)
        */
-      MouldWallExchange(std::shared_ptr<const sph::HeatPhysicsModule<dim>> thermal,
-                        std::uint8_t      mould_material,
-                        sph::KernelType   kernel,
-                        double            particle_spacing);
+      MouldWallExchange(
+        std::shared_ptr<const sph::HeatPhysicsModule<dim>> thermal,
+        std::uint8_t                                       mould_material,
+        sph::KernelType                                    kernel,
+        double                                             particle_spacing);
 
       std::string
       name() const override;
@@ -129,15 +129,15 @@ namespace sphcast
 
     private:
       std::shared_ptr<const sph::HeatPhysicsModule<dim>> thermal;
-      std::uint8_t                                   mould_material;
-      sph::KernelType                                kernel;
-      double                                         dp;
-      sph::TimeTable                                 htc;
-      std::vector<sph::Vec<dim>>                     normals;
-      std::vector<double>                            k_wall;
-      std::vector<double>                            rate;
-      std::vector<double>                            heat;
-      double                                         last_rate = 0.;
+      std::uint8_t                                       mould_material;
+      sph::KernelType                                    kernel;
+      double                                             dp;
+      sph::TimeTable                                     htc;
+      std::vector<sph::Vec<dim>>                         normals;
+      std::vector<double>                                k_wall;
+      std::vector<double>                                rate;
+      std::vector<double>                                heat;
+      double                                             last_rate = 0.;
 
       template <class Kernel>
       void
