@@ -351,6 +351,17 @@ def estimate_spacing(xy, dim):
     return dp * (len(ref) / n) ** (1.0 / dim)
 
 
+def melt_mask(kind):
+    """Melt particles: fluid (0) and frozen (2). Walls (1) and the inlet
+    buffer (3), which waits outside the cavity to be poured, are not melt."""
+    return (kind == 0) | (kind == 2)
+
+
+def boundary_mask(kind):
+    """Wall particles and the inlet buffer, drawn grey."""
+    return (kind == 1) | (kind == 3)
+
+
 class Snapshot:
     """The particles of one output, reduced to the plotting plane."""
 
@@ -378,7 +389,7 @@ class Plane:
 
     def __init__(self, last_snapshot):
         pts = last_snapshot.pts
-        melt = last_snapshot.kind != 1
+        melt = melt_mask(last_snapshot.kind)
         self.dim = 3 if last_snapshot.dim3 else 2
         self.axes = (0, 1)
         self.normal = None
@@ -609,8 +620,8 @@ def plot_fill_sequence(results, out, summary, args):
     melt_vals, mould_vals, data = [], [], []
     for s, m in zip(snaps, moulds):
         mask, xy = plane.select(s.pts)
-        melt = (s.kind != 1) & mask
-        wall = (s.kind == 1) & mask
+        melt = melt_mask(s.kind) & mask
+        wall = boundary_mask(s.kind) & mask
         v = s.value(melt_field) if (melt_field == "speed" or s.vtk.has(melt_field)) else np.zeros(len(s.pts))
         if melt_field != "speed":
             v = to_celsius(melt_field, v)
@@ -768,7 +779,11 @@ def plot_mould_sequence(results, out, summary, args):
 
 
 def plot_cooling_curves(results, out, summary, args):
-    path = os.path.join(results, "probes.csv")
+    # `sphcast run` writes the mould's thermocouples to mould_probes.csv
+    # (columns NAME_C); probes.csv is the older name.
+    path = os.path.join(results, "mould_probes.csv")
+    if not os.path.exists(path):
+        path = os.path.join(results, "probes.csv")
     if not os.path.exists(path):
         return None
     data = read_csv(path)
@@ -798,7 +813,7 @@ def plot_cooling_curves(results, out, summary, args):
                             xytext=(-4, 3), textcoords="offset points", ha="right", fontsize=8, color="0.3")
     ax.set_xlabel("Time [s]")
     ax.set_ylabel("Temperature [°C]" if is_temp else "Probe value")
-    ax.set_title(f"{title_prefix(summary)}cooling curves at the probes")
+    ax.set_title(f"{title_prefix(summary)}temperatures at the probes ({os.path.basename(path)})")
     if len(names) > 1:
         ax.legend(loc="best", ncol=2 if len(names) > 6 else 1)
     out_path = os.path.join(out, "cooling_curves.png")
@@ -822,6 +837,28 @@ def plot_solid_fraction(results, out, summary, args):
             if len(names) > 1:
                 ax.legend(loc="best")
             source = "solid_fraction.csv"
+    thermal = os.path.join(results, "thermal.csv")
+    if fig is None and os.path.exists(thermal):
+        # `sphcast run` writes the mass-weighted mean solid fraction of the
+        # melt at every probe interval into thermal.csv.
+        data = read_csv(thermal)
+        if data is not None and "mean_solid_fraction" in data[0]:
+            header, cols = data
+            tc = time_column(header, cols)
+            fig, ax = plt.subplots(figsize=(8, 4.8), constrained_layout=True)
+            ax.plot(cols[tc], cols["mean_solid_fraction"], label="mean solid fraction of the melt")
+            t_solid = summary.get("solidification_start_s") if summary else None
+            if isinstance(t_solid, (int, float)):
+                ax.axvline(t_solid, color="0.4", ls=":", lw=0.9)
+                ax.annotate(f"first solid {t_solid:.3g} s", (t_solid, 1.0), xycoords=("data", "axes fraction"),
+                            xytext=(3, -12), textcoords="offset points", fontsize=8, color="0.3")
+            t_fill = summary.get("fill_time_s") if summary else None
+            if isinstance(t_fill, (int, float)):
+                ax.axvline(t_fill, color="0.4", ls="--", lw=0.9)
+                ax.annotate(f"filled {t_fill:.3g} s", (t_fill, 0.9), xycoords=("data", "axes fraction"),
+                            xytext=(3, -12), textcoords="offset points", fontsize=8, color="0.3")
+            ax.legend(loc="upper left")
+            source = "thermal.csv"
     if fig is None:
         pvd = os.path.join(results, "particles.pvd")
         if not os.path.exists(pvd):
@@ -834,7 +871,7 @@ def plot_solid_fraction(results, out, summary, args):
             s = Snapshot(time, p)
             if not s.vtk.has("solid_fraction"):
                 continue
-            melt = s.kind != 1
+            melt = melt_mask(s.kind)
             if not melt.any():
                 continue
             fs = s.value("solid_fraction")[melt]
@@ -851,7 +888,10 @@ def plot_solid_fraction(results, out, summary, args):
         source = "particle snapshots"
     ax.set_xlabel("Time [s]")
     ax.set_ylabel("Solid fraction [-]")
-    ax.set_ylim(-0.02, 1.02)
+    # A run that ends early in the solidification (the main 2D case) has a
+    # mean solid fraction of a few 1e-3: on 0 ... 1 that is a flat line.
+    top = max((np.nanmax(l.get_ydata()) for l in ax.get_lines() if len(l.get_ydata())), default=1.0)
+    ax.set_ylim(-0.02, 1.02) if top > 0.3 else ax.set_ylim(0.0, max(1.3 * top, 1e-3))
     ax.set_title(f"{title_prefix(summary)}solidification progress ({source})")
     out_path = os.path.join(out, "solid_fraction.png")
     fig.savefig(out_path, dpi=args.dpi)
@@ -868,15 +908,19 @@ def plot_casting_maps(results, out, summary, args):
         return None
     s = Snapshot(*records[-1])
     fields = [(n, lab, cmap) for n, lab, cmap in (
-        ("solidification_time", "Solidification time [s]", "viridis"),
+        ("solidification_time_s", "Local solidification time [s]", "viridis"),
+        ("solidification_time", "Local solidification time [s]", "viridis"),
         ("niyama", "Niyama criterion G/√(dT/dt)", "RdYlGn"),
     ) if s.vtk.has(n)]
+    # sphcast writes solidification_time_s; older outputs the bare name.
+    if any(n == "solidification_time_s" for n, _, _ in fields):
+        fields = [f for f in fields if f[0] != "solidification_time"]
     if not fields:
         return None
     plane = Plane(s)
     mask, xy = plane.select(s.pts)
-    melt = (s.kind != 1) & mask
-    wall = (s.kind == 1) & mask
+    melt = melt_mask(s.kind) & mask
+    wall = boundary_mask(s.kind) & mask
     pts = xy[melt | wall]
     x0, y0 = pts.min(axis=0) - 2 * plane.dp
     x1, y1 = pts.max(axis=0) + 2 * plane.dp
@@ -1069,7 +1113,7 @@ def plot_fill_fraction(results, out, summary, args):
 
 
 def plot_other_csv(results, out, summary, args):
-    done = {"ledger.csv", "probes.csv", "fill.csv", "solid_fraction.csv"}
+    done = {"ledger.csv", "probes.csv", "mould_probes.csv", "fill.csv", "solid_fraction.csv"}
     made = []
     for name in sorted(os.listdir(results)):
         if not name.endswith(".csv") or name in done:
@@ -1080,6 +1124,37 @@ def plot_other_csv(results, out, summary, args):
         if p:
             made.append(p)
     return made
+
+
+def read_solidification_range(results, args):
+    """Liquidus and solidus [°C] from the run's parameters.prm (written by
+    `sphcast run`) when solidification was on and the options did not set
+    them."""
+    path = os.path.join(results, "parameters.prm")
+    if not os.path.exists(path) or (args.liquidus is not None and args.solidus is not None):
+        return
+    section, values = [], {}
+    with open(path) as f:
+        for line in f:
+            words = line.split("#", 1)[0].split()
+            if not words:
+                continue
+            if words[0] == "subsection":
+                section.append(" ".join(words[1:]))
+            elif words[0] == "end" and section:
+                section.pop()
+            elif words[0] == "set" and "=" in line:
+                key, value = line.split("#", 1)[0][len("set"):].split("=", 1)
+                values["/".join(section + [key.strip()])] = value.strip()
+    if values.get("Solidification/Enabled", "false").lower() != "true":
+        return
+    for attr, key in (("liquidus", "Solidification/Liquidus temperature"),
+                      ("solidus", "Solidification/Solidus temperature")):
+        if getattr(args, attr) is None and key in values:
+            try:
+                setattr(args, attr, float(values[key]))
+            except ValueError:
+                pass
 
 
 def main():
@@ -1103,6 +1178,7 @@ def main():
                 summary = json.load(f)
         except (OSError, ValueError) as e:
             print(f"plot_run.py: ignoring {sp}: {e}", file=sys.stderr)
+    read_solidification_range(results, args)
     plt.rcParams.update(STYLE)
     made, failed = [], []
     for fn in (plot_fill_sequence, plot_mould_sequence, plot_cooling_curves, plot_solid_fraction,

@@ -140,7 +140,10 @@ namespace sphcast
       for (std::size_t i = 0; i < n; ++i)
         {
           double q_i = 0.;
-          if (p.kind[i] != sph::ParticleKind::wall)
+          // Melt in the casting only: the inlet buffer (still in the ladle)
+          // exchanges no heat with the mould.
+          if (p.kind[i] == sph::ParticleKind::fluid ||
+              p.kind[i] == sph::ParticleKind::frozen)
             {
               const double k_i = melt_conductivity(i);
               const double V_i = p.mass[i] / p.density[i];
@@ -176,7 +179,9 @@ namespace sphcast
                 [&](const std::size_t    j,
                     const sph::Vec<dim> &r_ij,
                     const double         r) {
-                  if (p.kind[j] == sph::ParticleKind::wall || r == 0.)
+                  if ((p.kind[j] != sph::ParticleKind::fluid &&
+                       p.kind[j] != sph::ParticleKind::frozen) ||
+                      r == 0.)
                     return;
                   const double k_j = melt_conductivity(j);
                   const double V_j = p.mass[j] / p.density[j];

@@ -788,7 +788,7 @@ namespace sphcast
             eos[p.kind[w] == ParticleKind::wall ? 0 : p.material[w]];
           if (sum_w > 0. && adami)
             {
-              const double pw = (sum_p + dot(ga, sum_rho_r)) / sum_w;
+              const double pw = std::max(0., (sum_p + dot(ga, sum_rho_r)) / sum_w);
               p.pressure[w]   = pw;
               // Tension below -B has no density; keep the wall just above it.
               p.density[w] =

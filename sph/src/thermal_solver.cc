@@ -403,7 +403,9 @@ namespace sphcast
         return 0.;
       double mass = 0., solid = 0.;
       for (std::size_t i = 0; i < particles.n_particles(); ++i)
-        if (particles.kind[i] != ParticleKind::wall &&
+        // Melt still in an inlet buffer has not entered the casting.
+        if ((particles.kind[i] == ParticleKind::fluid ||
+             particles.kind[i] == ParticleKind::frozen) &&
             model(particles, i).solidifies())
           {
             mass += particles.mass[i];
