@@ -3,5 +3,4 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/patterns.h>
-
 #include <nlohmann/json.hpp>

@@ -4,13 +4,11 @@
 #include "benchmarks.h"
 #include "commands.h"
 
-#include <sphcast/common/atomic_file.h>
-#include <sphcast/common/input_error.h>
-
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <sphcast/common/atomic_file.h>
+#include <sphcast/common/input_error.h>
 
 namespace sphcast
 {

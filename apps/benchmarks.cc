@@ -2,10 +2,9 @@
 // writes it as CSV and JSON.
 #include "benchmarks.h"
 
+#include <algorithm>
 #include <sphcast/fem/mould_benchmark.h>
 #include <sphcast/sph/benchmark.h>
-
-#include <algorithm>
 #include <vector>
 
 namespace sphcast
@@ -59,13 +58,16 @@ namespace sphcast
     mould_fem(const CommandLine &cl)
     {
       BenchTable t;
-      t.columns = {"dim", "n_dofs", "seconds_per_step", "cg_iterations",
+      t.columns = {"dim",
+                   "n_dofs",
+                   "seconds_per_step",
+                   "cg_iterations",
                    "dofs_per_second"};
       for (const int dim : {2, 3})
         {
-          std::vector<unsigned> refinements =
-            dim == 2 ? std::vector<unsigned>{4, 5, 6} :
-                       std::vector<unsigned>{2, 3, 4};
+          std::vector<unsigned> refinements = dim == 2 ?
+                                                std::vector<unsigned>{4, 5, 6} :
+                                                std::vector<unsigned>{2, 3, 4};
           if (cl.quick)
             refinements.resize(2);
           for (const auto &r : fem::benchmark_mould(dim, refinements))

@@ -23,8 +23,8 @@ namespace sphcast
    */
   struct Benchmark
   {
-    std::string                                     name;
-    std::string                                     description;
+    std::string                                    name;
+    std::string                                    description;
     std::function<BenchTable(const CommandLine &)> run;
   };
 

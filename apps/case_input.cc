@@ -4,15 +4,12 @@
 #include "heat_parameters.h"
 #include "sph_parameters.h"
 
-#include <sphcast/common/input_error.h>
-#include <sphcast/fem/mould_settings.h>
-
 #include <deal.II/base/exceptions.h>
-
-#include <nlohmann/json.hpp>
-
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
+#include <sphcast/common/input_error.h>
+#include <sphcast/fem/mould_settings.h>
 #include <sstream>
 
 
@@ -26,7 +23,7 @@ namespace sphcast
     {
       std::ostringstream info;
       e.print_info(info);
-      std::string s, word;
+      std::string        s, word;
       std::istringstream words(info.str());
       while (words >> word)
         s += (s.empty() ? "" : " ") + word;
@@ -49,13 +46,16 @@ namespace sphcast
         }
       catch (const std::exception &e)
         {
-          throw InputError(file, "", "is not valid JSON: " + std::string(e.what()));
+          throw InputError(file,
+                           "",
+                           "is not valid JSON: " + std::string(e.what()));
         }
       std::function<void(const nlohmann::json &, const std::string &)> walk =
         [&](const nlohmann::json &node, const std::string &path) {
           for (auto it = node.begin(); it != node.end(); ++it)
             {
-              const std::string name = path.empty() ? it.key() : path + "/" + it.key();
+              const std::string name =
+                path.empty() ? it.key() : path + "/" + it.key();
               std::string value;
               if (it->is_object() && it->contains("value"))
                 value = (*it)["value"].is_string() ?

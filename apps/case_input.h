@@ -4,7 +4,6 @@
 #include "command_line.h"
 
 #include <deal.II/base/parameter_handler.h>
-
 #include <string>
 
 namespace sphcast

@@ -1,8 +1,7 @@
 #include "command_line.h"
 
-#include <sphcast/common/input_error.h>
-
 #include <cstdlib>
+#include <sphcast/common/input_error.h>
 #include <string>
 
 namespace sphcast
@@ -36,8 +35,8 @@ namespace sphcast
             const std::string s   = value_of(i, argc, argv, a);
             const auto        eq  = s.find('=');
             const auto        key = s.substr(0, eq);
-            if (eq == std::string::npos || key.empty() ||
-                key.find('/') == 0 || key.back() == '/')
+            if (eq == std::string::npos || key.empty() || key.find('/') == 0 ||
+                key.back() == '/')
               throw InputError(where,
                                "--set " + s,
                                "is not of the form Section/Name=value",

@@ -3,12 +3,10 @@
 #include "case_input.h"
 #include "mould_command.h"
 
-#include <sphcast/common/input_error.h>
-
-#include <nlohmann/json.hpp>
-
 #include <functional>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <sphcast/common/input_error.h>
 #include <sstream>
 
 
@@ -16,7 +14,8 @@ namespace sphcast
 {
   namespace
   {
-    const char *const usage = R"(sphcast: SPH casting simulation (melt flow, solidification, mould conduction)
+    const char *const usage =
+      R"(sphcast: SPH casting simulation (melt flow, solidification, mould conduction)
 
 Usage:
   sphcast run CASE.prm [options]       a scene: SPH melt, with mould FEM and
@@ -66,14 +65,17 @@ ParaView series (*.pvd) in the output directory.
       [&](const nlohmann::json &node, const std::string &path) {
         for (auto it = node.begin(); it != node.end(); ++it)
           {
-            const std::string name = path.empty() ? it.key() : path + "/" + it.key();
+            const std::string name =
+              path.empty() ? it.key() : path + "/" + it.key();
             if (!it->is_object())
               continue;
             if (it->contains("value") && (*it)["value"].is_string())
               {
                 const auto &e = *it;
-                std::cout << "\n" << name << " = "
-                          << e.value("default_value", e["value"].get<std::string>())
+                std::cout << "\n"
+                          << name << " = "
+                          << e.value("default_value",
+                                     e["value"].get<std::string>())
                           << "\n    allowed: "
                           << e.value("pattern_description", std::string("?"))
                           << "\n    " << e.value("documentation", std::string())
@@ -107,7 +109,7 @@ ParaView series (*.pvd) in the output directory.
       return run_scene_command(command_line);
     if (c == "mould")
       {
-      return run_mould_command(command_line);
+        return run_mould_command(command_line);
       }
     if (c == "verify")
       return run_verify_command(command_line);

@@ -1,12 +1,10 @@
 // The `sphcast` command: one entry point, one sub-command per job.
 #include "commands.h"
 
-#include <sphcast/common/input_error.h>
-
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
-
 #include <iostream>
+#include <sphcast/common/input_error.h>
 
 int
 main(int argc, char **argv)
@@ -27,7 +25,10 @@ main(int argc, char **argv)
 
   dealii::deal_II_exceptions::disable_abort_on_exception();
   dealii::Utilities::MPI::MPI_InitFinalize mpi(
-    argc, argv, command_line.threads == 0 ? dealii::numbers::invalid_unsigned_int : command_line.threads);
+    argc,
+    argv,
+    command_line.threads == 0 ? dealii::numbers::invalid_unsigned_int :
+                                command_line.threads);
   try
     {
       return sphcast::run_command(command_line);

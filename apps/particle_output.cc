@@ -1,11 +1,9 @@
 #include "particle_output.h"
 
-#include <sphcast/common/atomic_file.h>
-
-#include <deal.II/base/data_out_base.h>
-
 #include <cstdio>
+#include <deal.II/base/data_out_base.h>
 #include <filesystem>
+#include <sphcast/common/atomic_file.h>
 
 namespace sphcast
 {
@@ -68,10 +66,11 @@ namespace sphcast
                  std::string,
                  DataComponentInterpretation::DataComponentInterpretation>>
       vectors;
-    vectors.emplace_back(0,
-                         dim - 1,
-                         "velocity",
-                         DataComponentInterpretation::component_is_part_of_vector);
+    vectors.emplace_back(
+      0,
+      dim - 1,
+      "velocity",
+      DataComponentInterpretation::component_is_part_of_vector);
 
     char number[16];
     std::snprintf(number, sizeof(number), "%05u", n_outputs());

@@ -2,7 +2,6 @@
 #define sphcast_apps_particle_output_h
 
 #include <sphcast/sph/particles.h>
-
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,7 +20,8 @@ namespace sphcast
   class ParticleOutput
   {
   public:
-    /// Write into @p directory, files named `@p stem_NNNNN.vtu` and `@p stem.pvd`.
+    /// Write into @p directory, files named `@p stem_NNNNN.vtu` and `@p
+    /// stem.pvd`.
     ParticleOutput(const std::string &directory, const std::string &stem);
 
     /// A further per-particle field: name and one value per particle.
@@ -44,8 +44,8 @@ namespace sphcast
     }
 
   private:
-    std::string                                directory;
-    std::string                                stem;
+    std::string                                 directory;
+    std::string                                 stem;
     std::vector<std::pair<double, std::string>> records;
   };
 } // namespace sphcast

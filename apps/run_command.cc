@@ -2,12 +2,21 @@
 // the case has a mould.
 #include "case_input.h"
 #include "commands.h"
-#include "particle_output.h"
-#include "run_output.h"
 #include "coupling_parameters.h"
 #include "heat_parameters.h"
+#include "particle_output.h"
+#include "run_output.h"
 #include "sph_parameters.h"
 
+#include <algorithm>
+#include <cmath>
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <sphcast/common/atomic_file.h>
 #include <sphcast/common/input_error.h>
 #include <sphcast/common/progress.h>
 #include <sphcast/coupling/melt_mould_coupling.h>
@@ -16,17 +25,6 @@
 #include <sphcast/sph/heat_physics_module.h>
 #include <sphcast/sph/scene_geometry.h>
 #include <sphcast/sph/simulation.h>
-
-#include <deal.II/base/data_out_base.h>
-
-#include <sphcast/common/atomic_file.h>
-
-#include <algorithm>
-#include <cmath>
-#include <filesystem>
-#include <limits>
-#include <memory>
-#include <iostream>
 #include <sstream>
 
 namespace sphcast
@@ -57,8 +55,8 @@ namespace sphcast
     {
       auto report = [&](std::size_t i, const char *what, double v) {
         std::ostringstream s;
-        s << "particle " << p.id[i] << " (index " << i << "): " << what
-          << " = " << v;
+        s << "particle " << p.id[i] << " (index " << i << "): " << what << " = "
+          << v;
         return s.str();
       };
       for (std::size_t i = 0; i < p.n_particles(); ++i)
@@ -161,8 +159,8 @@ namespace sphcast
                   depth = std::max({depth,
                                     lo[d] - p.position[i][d],
                                     p.position[i][d] - hi[d]});
-                  out   = out || p.position[i][d] < lo[d] ||
-                        p.position[i][d] > hi[d];
+                  out =
+                    out || p.position[i][d] < lo[d] || p.position[i][d] > hi[d];
                 }
             if (!out)
               {
@@ -192,10 +190,10 @@ namespace sphcast
       }
 
     private:
-      const sph::Simulation<dim>               &sim;
-      const std::string                         file;
+      const sph::Simulation<dim>              &sim;
+      const std::string                        file;
       std::unique_ptr<sph::SceneGeometry<dim>> geometry;
-      sph::Vec<dim>                             lo, hi;
+      sph::Vec<dim>                            lo, hi;
     };
 
     template <int dim>
@@ -211,14 +209,15 @@ namespace sphcast
       if (cl.threads > 0)
         scene.n_threads = cl.threads;
       prm.enter_subsection("Time");
-      const double end_time    = prm.get_double("End time");
-      const double max_step    = prm.get_double("Time step");
+      const double end_time = prm.get_double("End time");
+      const double max_step = prm.get_double("Time step");
       prm.leave_subsection();
       prm.enter_subsection("Output");
       const double field_interval = prm.get_double("Interval");
       const double probe_interval = prm.get_double("Probe interval");
       prm.leave_subsection();
-      if (max_step > 0 && (scene.max_time_step <= 0 || max_step < scene.max_time_step))
+      if (max_step > 0 &&
+          (scene.max_time_step <= 0 || max_step < scene.max_time_step))
         scene.max_time_step = max_step;
 
       const sph::HeatSettings heat = parse_heat_parameters(prm, file);
@@ -236,9 +235,22 @@ namespace sphcast
         parse_coupling_parameters(prm, file);
       fem::MouldSettings mould_settings;
       if (with_mould)
-        mould_settings = fem::parse_mould_parameters(prm, file, false);
+        {
+          mould_settings = fem::parse_mould_parameters(prm, file, false);
+          check_coupling_settings(coupling_settings,
+                                  scene,
+                                  mould_settings,
+                                  file);
+          // The coupling runs the SPH side whole on one process.
+          if (dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) > 1)
+            throw InputError(file,
+                             "Mould/Enabled",
+                             "a coupled run is serial in MPI for now (its "
+                             "SPH side uses threads: --threads N)",
+                             "one MPI process; `sphcast mould` runs on many");
+        }
 
-      sph::Simulation<dim> sim(scene);
+      sph::Simulation<dim>                         sim(scene);
       std::shared_ptr<sph::HeatPhysicsModule<dim>> heat_module;
       if (heat.enabled)
         {
@@ -251,14 +263,14 @@ namespace sphcast
               sph::ThermalWallType::adiabatic,
               0.);
         }
-      std::unique_ptr<fem::MouldSolver<dim>>             mould;
+      std::unique_ptr<fem::MouldSolver<dim>>            mould;
       std::unique_ptr<coupling::MeltMouldCoupling<dim>> coupler;
       if (with_mould)
         {
-          mould = std::make_unique<fem::MouldSolver<dim>>(mould_settings,
+          mould   = std::make_unique<fem::MouldSolver<dim>>(mould_settings,
                                                           MPI_COMM_WORLD);
           coupler = std::make_unique<coupling::MeltMouldCoupling<dim>>(
-            sim, heat_module, *mould, coupling_settings);
+            sim, heat_module, *mould, coupling_settings, &mould_settings);
         }
 
       const std::string case_name = prm.get("Case name");
@@ -268,14 +280,14 @@ namespace sphcast
         std::ostringstream s;
         s << "sphcast run " << file << ": " << dim << "D, "
           << sim.n_fluid_particles() << " fluid of "
-          << sim.particles().n_particles() << " particles, dp = "
-          << sim.particle_spacing() << " m, h = " << sim.smoothing_length()
+          << sim.particles().n_particles()
+          << " particles, dp = " << sim.particle_spacing()
+          << " m, h = " << sim.smoothing_length()
           << " m, c0 = " << sim.sound_speed() << " m/s, output in "
           << out.directory();
         if (mould)
           s << "\n  mould: " << mould->n_cells() << " cells, "
-            << mould->n_dofs() << " DoFs; "
-            << coupler->n_mould_wall_particles()
+            << mould->n_dofs() << " DoFs; " << coupler->n_mould_wall_particles()
             << " wall particles stand for it; K = "
             << coupling_settings.sph_steps_per_coupling_step;
         out.log(s.str());
@@ -283,12 +295,12 @@ namespace sphcast
 
       ParticleOutput<dim> particle_output(out.directory(), "particles");
       std::vector<std::pair<double, std::string>> mould_records;
-      auto casting_fields = [&]() {
+      auto                                        casting_fields = [&]() {
         std::vector<typename ParticleOutput<dim>::Field> f;
         if (!heat_module || !heat.solidification.enabled)
           return f;
         const auto &co = heat_module->solver().casting_outputs();
-        const auto &p  = sim.particles();
+        const auto &p = sim.particles();
         f.emplace_back("solidification_time_s",
                        std::vector<double>(p.n_particles()));
         f.emplace_back("niyama", std::vector<double>(p.n_particles()));
@@ -312,7 +324,7 @@ namespace sphcast
         return f;
       };
       double last_field_time = -1.;
-      auto write_fields = [&]() {
+      auto   write_fields    = [&]() {
         if (sim.time() == last_field_time)
           return;
         last_field_time = sim.time();
@@ -343,7 +355,7 @@ namespace sphcast
       // One row per instant: the final row is not repeated when the last
       // step landed on an output time.
       double last_ledger_time = -1.;
-      auto add_ledger_row = [&](const sph::Diagnostics &d) {
+      auto   add_ledger_row   = [&](const sph::Diagnostics &d) {
         if (sim.time() == last_ledger_time)
           return;
         last_ledger_time = sim.time();
@@ -389,18 +401,19 @@ namespace sphcast
       // mould's hottest point on that wall, so the interface maximum stands
       // for the maximum over the field (to within the FE interpolation).
       std::vector<double> peak_probe;
-      double peak_wall = -std::numeric_limits<double>::infinity();
-      double peak_wall_time = nan;
-      double last_step_error  = 0.;
-      double last_thermal_time = -1.;
-      auto add_thermal_rows = [&]() {
+      double              peak_wall = -std::numeric_limits<double>::infinity();
+      double              peak_wall_time    = nan;
+      double              last_step_error   = 0.;
+      double              last_thermal_time = -1.;
+      auto                add_thermal_rows  = [&]() {
         if (sim.time() == last_thermal_time)
           return;
         last_thermal_time = sim.time();
         if (thermal_csv)
           {
-            const auto &l  = heat_module->solver().ledger();
-            const double f = heat_module->solver().mean_solid_fraction(sim.particles());
+            const auto  &l = heat_module->solver().ledger();
+            const double f =
+              heat_module->solver().mean_solid_fraction(sim.particles());
             thermal_csv->add_row({sim.time(),
                                   l.content,
                                   l.heat_to_walls,
@@ -412,8 +425,9 @@ namespace sphcast
         if (probe_csv)
           {
             std::vector<double> row{sim.time()};
-            const auto T = mould->probe_temperatures();
-            peak_probe.resize(T.size(), -std::numeric_limits<double>::infinity());
+            const auto          T = mould->probe_temperatures();
+            peak_probe.resize(T.size(),
+                              -std::numeric_limits<double>::infinity());
             for (std::size_t k = 0; k < T.size(); ++k)
               {
                 row.push_back(T[k] - 273.15);
@@ -436,8 +450,8 @@ namespace sphcast
       auto track_solidification = [&]() {
         if (!heat_module || !heat.solidification.enabled)
           return;
-        const auto &p = sim.particles();
-        double      f_max = 0.;
+        const auto &p      = sim.particles();
+        double      f_max  = 0.;
         std::size_t n_melt = 0;
         for (std::size_t i = 0; i < p.n_particles(); ++i)
           if (p.kind[i] == sph::ParticleKind::fluid ||
@@ -462,16 +476,16 @@ namespace sphcast
       double           fill_time      = nan;
       double           fill_max       = 0.;
 
-      Progress    progress(end_time, case_name, std::cout);
-      double      next_field = field_interval;
-      double      next_probe = probe_interval;
-      std::string failure;
-      bool        non_finite = false;
+      Progress           progress(end_time, case_name, std::cout);
+      double             next_field = field_interval;
+      double             next_probe = probe_interval;
+      std::string        failure;
+      bool               non_finite = false;
       LeakInspector<dim> leaks(sim, file);
-      std::size_t n_wall_contact_checks = 0, max_wall_contacts = 0;
-      double      deepest_wall_contact = 0.;
-      double      max_mass_error = 0.;
-      unsigned long long particle_steps = 0;
+      std::size_t        n_wall_contact_checks = 0, max_wall_contacts = 0;
+      double             deepest_wall_contact = 0.;
+      double             max_mass_error       = 0.;
+      unsigned long long particle_steps       = 0;
       while (sim.time() < end_time * (1. - 1e-12))
         {
           const unsigned long steps_before = sim.n_steps();
@@ -484,8 +498,8 @@ namespace sphcast
             }
           else
             sim.step();
-          particle_steps += (sim.n_steps() - steps_before) *
-                            sim.particles().n_particles();
+          particle_steps +=
+            (sim.n_steps() - steps_before) * sim.particles().n_particles();
           progress.update(sim.time(), sim.n_steps());
 
           // Health check after every step (every coupling step, i.e. every
@@ -494,10 +508,10 @@ namespace sphcast
           // here, with the particle named, before it spreads into output.
           const sph::Diagnostics d = sim.diagnostics();
           if (d.mass_injected > 0)
-            max_mass_error = std::max(
-              max_mass_error,
-              std::abs(d.mass_injected - d.mass_inside - d.mass_removed) /
-                d.mass_injected);
+            max_mass_error = std::max(max_mass_error,
+                                      std::abs(d.mass_injected - d.mass_inside -
+                                               d.mass_removed) /
+                                        d.mass_injected);
           {
             const std::string bad = first_non_finite(sim.particles());
             if (!bad.empty())
@@ -535,8 +549,7 @@ namespace sphcast
                     if (n_wall_contact_checks == 0)
                       {
                         std::ostringstream m;
-                        m << "step " << sim.n_steps() << ", t = "
-                          << sim.time()
+                        m << "step " << sim.n_steps() << ", t = " << sim.time()
                           << " s: warning: a fluid particle entered the first "
                              "wall row (not through it; the run goes on): "
                           << leaks.describe(w);
@@ -606,15 +619,15 @@ namespace sphcast
       s["status"]                 = failure.empty() ? "completed" : "failed";
       if (!failure.empty())
         s["failure"] = failure;
-      s["end_time_s"]                 = sim.time();
-      s["steps"]                      = sim.n_steps();
-      s["wall_time_s"]                = wall;
-      s["particles"]                  = sim.particles().n_particles();
-      s["fluid_particles"]            = sim.n_fluid_particles();
-      s["mould_dofs"]                 = mould ? mould->n_dofs() : 0ul;
-      s["particle_steps_per_second"]  = wall > 0 ? particle_steps / wall : 0.;
-      s["peak_memory_bytes"]          = peak_memory_bytes();
-      s["bytes_per_particle"]         = sim.bytes_per_particle();
+      s["end_time_s"]                = sim.time();
+      s["steps"]                     = sim.n_steps();
+      s["wall_time_s"]               = wall;
+      s["particles"]                 = sim.particles().n_particles();
+      s["fluid_particles"]           = sim.n_fluid_particles();
+      s["mould_dofs"]                = mould ? mould->n_dofs() : 0ul;
+      s["particle_steps_per_second"] = wall > 0 ? particle_steps / wall : 0.;
+      s["peak_memory_bytes"]         = peak_memory_bytes();
+      s["bytes_per_particle"]        = sim.bytes_per_particle();
       if (coupler)
         {
           s["energy_balance_relative_error"] =
@@ -630,7 +643,7 @@ namespace sphcast
         }
       else if (heat_module)
         {
-          const auto &l = heat_module->solver().ledger();
+          const auto &l                      = heat_module->solver().ledger();
           s["energy_balance_relative_error"] = std::abs(l.relative_imbalance());
           s["energy_ledger_J"] = {{"initial_content", l.initial_content},
                                   {"content", l.content},
@@ -658,23 +671,23 @@ namespace sphcast
         }
       if (track_fill)
         {
-          s["fill_time_s"]             = number_or_null(fill_time);
-          s["fill_time_threshold"]     = fill_threshold;
-          s["fill_fraction_max"]       = fill_max;
+          s["fill_time_s"]         = number_or_null(fill_time);
+          s["fill_time_threshold"] = fill_threshold;
+          s["fill_fraction_max"]   = fill_max;
         }
-      s["wall_contacts"] = {
-        {"checks_with_contact", n_wall_contact_checks},
-        {"max_particles", max_wall_contacts},
-        {"deepest_m", deepest_wall_contact}};
+      s["wall_contacts"] = {{"checks_with_contact", n_wall_contact_checks},
+                            {"max_particles", max_wall_contacts},
+                            {"deepest_m", deepest_wall_contact}};
       s["health_check_interval_steps"] =
         coupler ? coupling_settings.sph_steps_per_coupling_step : 1u;
       if (mould)
         {
-          s["mould_cells"] = mould->n_cells();
-          double peak = -std::numeric_limits<double>::infinity();
+          s["mould_cells"]         = mould->n_cells();
+          double         peak      = -std::numeric_limits<double>::infinity();
           nlohmann::json per_probe = nlohmann::json::object();
           const auto     names     = mould->probe_names();
-          for (std::size_t k = 0; k < peak_probe.size() && k < names.size(); ++k)
+          for (std::size_t k = 0; k < peak_probe.size() && k < names.size();
+               ++k)
             {
               per_probe[names[k]] = number_or_null(peak_probe[k]);
               peak                = std::max(peak, peak_probe[k]);
@@ -684,15 +697,15 @@ namespace sphcast
           s["peak_mould_wall_temperature_C"]   = number_or_null(peak_wall);
           s["peak_mould_wall_time_s"]          = number_or_null(peak_wall_time);
         }
-      s["mass_balance_relative_error"]   = max_mass_error;
-      s["mass_ledger_kg"] = {{"injected", d.mass_injected},
-                             {"inside", d.mass_inside},
-                             {"removed", d.mass_removed}};
-      s["mechanical_energy_J"] = {
-        {"initial",
-         initial.kinetic_energy + initial.potential_energy +
-           initial.elastic_energy},
-        {"final", d.kinetic_energy + d.potential_energy + d.elastic_energy}};
+      s["mass_balance_relative_error"] = max_mass_error;
+      s["mass_ledger_kg"]              = {{"injected", d.mass_injected},
+                                          {"inside", d.mass_inside},
+                                          {"removed", d.mass_removed}};
+      s["mechanical_energy_J"]         = {
+                {"initial",
+                 initial.kinetic_energy + initial.potential_energy +
+                   initial.elastic_energy},
+                {"final", d.kinetic_energy + d.potential_energy + d.elastic_energy}};
       s["leaked_particles"] = d.n_leaked;
       s["fill_fraction"]    = d.fill_fraction;
       s["physics"]          = sim.physics();

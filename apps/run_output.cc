@@ -1,9 +1,8 @@
 #include "run_output.h"
 
-#include <sphcast/common/atomic_file.h>
-
 #include <filesystem>
 #include <iostream>
+#include <sphcast/common/atomic_file.h>
 
 namespace sphcast
 {
@@ -44,7 +43,8 @@ namespace sphcast
   }
 
   CsvSeries &
-  RunOutput::csv(const std::string &name, const std::vector<std::string> &columns)
+  RunOutput::csv(const std::string              &name,
+                 const std::vector<std::string> &columns)
   {
     auto it = series.find(name);
     if (it == series.end())

@@ -1,15 +1,12 @@
 #ifndef sphcast_apps_run_output_h
 #define sphcast_apps_run_output_h
 
-#include <sphcast/common/csv_series.h>
-
 #include <deal.II/base/parameter_handler.h>
-
-#include <nlohmann/json.hpp>
-
 #include <fstream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <sphcast/common/csv_series.h>
 #include <string>
 
 namespace sphcast
@@ -65,10 +62,10 @@ namespace sphcast
     write_summary() const;
 
   private:
-    std::string                      dir;
-    std::ofstream                    log_file;
+    std::string                                       dir;
+    std::ofstream                                     log_file;
     std::map<std::string, std::unique_ptr<CsvSeries>> series;
-    nlohmann::json                   summary_json;
+    nlohmann::json                                    summary_json;
   };
 } // namespace sphcast
 

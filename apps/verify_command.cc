@@ -3,22 +3,20 @@
 #include "commands.h"
 #include "verification_cases.h"
 
-#include <sphcast/common/atomic_file.h>
-#include <sphcast/common/input_error.h>
-
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <sphcast/common/atomic_file.h>
+#include <sphcast/common/input_error.h>
 
 namespace sphcast
 {
   int
   run_verify_command(const CommandLine &cl)
   {
-    const auto all = verification_cases();
+    const auto                    all = verification_cases();
     std::vector<VerificationCase> selected;
     if (cl.arguments.empty())
       selected = all;
@@ -59,9 +57,9 @@ namespace sphcast
                 "pass");
     for (const auto &c : selected)
       {
-        const auto start = std::chrono::steady_clock::now();
-        auto       result = c.run(cl.quick);
-        const double wall = std::chrono::duration<double>(
+        const auto   start  = std::chrono::steady_clock::now();
+        auto         result = c.run(cl.quick);
+        const double wall   = std::chrono::duration<double>(
                               std::chrono::steady_clock::now() - start)
                               .count();
         for (auto &r : result)

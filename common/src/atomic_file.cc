@@ -1,8 +1,7 @@
-#include <sphcast/common/atomic_file.h>
-
 #include <cstdio>
 #include <fcntl.h>
 #include <fstream>
+#include <sphcast/common/atomic_file.h>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -33,7 +32,7 @@ namespace sphcast
   }
 
   void
-  write_file_atomically(const std::string                        &path,
+  write_file_atomically(const std::string                         &path,
                         const std::function<void(std::ostream &)> &writer)
   {
     const std::string tmp = temporary_name_for(path);

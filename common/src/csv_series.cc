@@ -1,7 +1,6 @@
+#include <iomanip>
 #include <sphcast/common/atomic_file.h>
 #include <sphcast/common/csv_series.h>
-
-#include <iomanip>
 #include <stdexcept>
 
 namespace sphcast

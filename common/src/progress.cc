@@ -1,7 +1,6 @@
-#include <sphcast/common/progress.h>
-
 #include <cstdio>
 #include <iomanip>
+#include <sphcast/common/progress.h>
 #include <sstream>
 #include <sys/resource.h>
 #include <unistd.h>

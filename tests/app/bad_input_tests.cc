@@ -1,9 +1,8 @@
 // Bad input gets one clear message naming the file, the parameter and what
 // is allowed, exit status 2, and nothing written.
 #include <command_runner.h>
-#include <gtest/gtest.h>
-
 #include <filesystem>
+#include <gtest/gtest.h>
 
 using namespace sphcast::testing;
 
@@ -138,14 +137,14 @@ TEST(BadInput, ContradictorySettingsAreRejected)
   expect_rejected("mould_without_heat",
                   "run",
                   melt + "subsection Mould\n  set Enabled = true\nend\n"
-                  "subsection Heat\n  set Enabled = false\nend\n",
+                         "subsection Heat\n  set Enabled = false\nend\n",
                   {"case.prm", "Mould/Enabled", "Heat/Enabled"});
   expect_rejected("solidus_above_liquidus",
                   "run",
                   melt + "subsection Heat\n  set Enabled = true\nend\n"
-                  "subsection Solidification\n  set Enabled = true\n"
-                  "  set Solidus temperature = 650\n"
-                  "  set Liquidus temperature = 613\nend\n",
+                         "subsection Solidification\n  set Enabled = true\n"
+                         "  set Solidus temperature = 650\n"
+                         "  set Liquidus temperature = 613\nend\n",
                   {"case.prm", "Solidus temperature"});
 }
 

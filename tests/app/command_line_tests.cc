@@ -1,7 +1,6 @@
 // The front door: --help, --version, params.
 #include <command_runner.h>
 #include <gtest/gtest.h>
-
 #include <sstream>
 #include <vector>
 
@@ -11,8 +10,15 @@ TEST(CommandLine, HelpListsEverySubCommand)
 {
   const auto r = run_sphcast("--help", fresh_directory("help"));
   EXPECT_EQ(r.exit_status, 0);
-  for (const char *c : {"run", "mould", "verify", "bench", "params", "--set",
-                        "--threads", "--output", "--version"})
+  for (const char *c : {"run",
+                        "mould",
+                        "verify",
+                        "bench",
+                        "params",
+                        "--set",
+                        "--threads",
+                        "--output",
+                        "--version"})
     EXPECT_NE(r.out.find(c), std::string::npos) << c;
 }
 
@@ -35,12 +41,13 @@ TEST(CommandLine, ParamsDocumentsEveryParameter)
                 std::string::npos);
       // Every entry: "Section/Name = default", then its allowed values,
       // then a documentation line that is not empty.
-      std::istringstream lines(r.out);
-      std::string        line;
-      unsigned int       n_entries = 0;
+      std::istringstream       lines(r.out);
+      std::string              line;
+      unsigned int             n_entries = 0;
       std::vector<std::string> undocumented;
       while (std::getline(lines, line))
-        if (!line.empty() && line[0] != ' ' && line.rfind("Parameters of", 0) != 0 &&
+        if (!line.empty() && line[0] != ' ' &&
+            line.rfind("Parameters of", 0) != 0 &&
             line.find(" = ") != std::string::npos)
           {
             ++n_entries;

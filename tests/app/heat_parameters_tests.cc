@@ -3,10 +3,9 @@
 #include "case_input.h"
 #include "heat_parameters.h"
 
-#include <sphcast/common/input_error.h>
-
 #include <command_runner.h>
 #include <gtest/gtest.h>
+#include <sphcast/common/input_error.h>
 
 using namespace sphcast;
 
@@ -15,7 +14,8 @@ namespace
   sph::HeatSettings
   parse(const std::string &text)
   {
-    const std::string dir = sphcast::testing::fresh_directory("heat_parameters");
+    const std::string dir =
+      sphcast::testing::fresh_directory("heat_parameters");
     const std::string file = dir + "/case.prm";
     sphcast::testing::write_text(file, text);
     dealii::ParameterHandler prm;
@@ -76,8 +76,7 @@ TEST(HeatParameters, MalformedTableIsRejected)
 
 TEST(HeatParameters, NegativeTableValueIsRejected)
 {
-  const std::string e =
-    rejection("subsection Heat\n set Enabled = true\n"
-              " set Specific heat table = 0:-1000\nend\n");
+  const std::string e = rejection("subsection Heat\n set Enabled = true\n"
+                                  " set Specific heat table = 0:-1000\nend\n");
   EXPECT_NE(e.find("Heat/Specific heat table"), std::string::npos) << e;
 }

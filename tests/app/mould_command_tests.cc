@@ -1,11 +1,10 @@
 // `sphcast mould`: a stand-alone mould run completes with its outputs, and
 // mesh problems are rejected before anything is written.
 #include <command_runner.h>
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 using namespace sphcast::testing;
 
@@ -42,9 +41,9 @@ TEST(MouldCommand, SandBlockRunsAndWritesItsOutputs)
 {
   const std::string dir = fresh_directory("mould_sand_block");
   const auto        r   = run_sphcast("mould " + source +
-                                  "/input/mould_sand_block_2d.prm --set "
-                                  "Time/End\\ time=4 --output out",
-                                dir);
+                               "/input/mould_sand_block_2d.prm --set "
+                                        "Time/End\\ time=4 --output out",
+                             dir);
   ASSERT_EQ(r.exit_status, 0) << r.err << r.out;
   for (const char *f :
        {"summary.json", "parameters.prm", "log.txt", "mould.pvd"})
@@ -76,10 +75,10 @@ TEST(MouldCommand, BadOverrideWritesNothing)
 {
   const std::string dir = fresh_directory("mould_bad_override");
   const auto        r   = run_sphcast("mould " + source +
-                                  "/input/mould_sand_block_2d.prm --set "
-                                  "Mould/Finite\\ element\\ degree=7 "
-                                  "--output out",
-                                dir);
+                               "/input/mould_sand_block_2d.prm --set "
+                                        "Mould/Finite\\ element\\ degree=7 "
+                                        "--output out",
+                             dir);
   EXPECT_EQ(r.exit_status, 2) << r.err;
   EXPECT_NE(r.err.find("Finite element degree"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/out"));

@@ -1,14 +1,13 @@
 #ifndef sphcast_tests_command_runner_h
 #define sphcast_tests_command_runner_h
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/wait.h>
 
 namespace sphcast
 {
@@ -34,9 +33,9 @@ namespace sphcast
       const std::string env =
         std::string("OMP_NUM_THREADS=") + (threads ? threads : "1") +
         " OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ";
-      const std::string cmd = "cd '" + work_dir + "' && " + env + "'" SPHCAST_EXECUTABLE
-                              "' " + args + " >'" + out_file + "' 2>'" +
-                              err_file + "' </dev/null";
+      const std::string cmd = "cd '" + work_dir + "' && " + env +
+                              "'" SPHCAST_EXECUTABLE "' " + args + " >'" +
+                              out_file + "' 2>'" + err_file + "' </dev/null";
       const int     status = std::system(cmd.c_str());
       CommandResult r;
       r.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

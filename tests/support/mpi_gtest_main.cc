@@ -1,11 +1,9 @@
 // GoogleTest main for suites that use deal.II, PETSc or MPI: MPI (and PETSc,
 // through deal.II) must be initialised once around all tests.
+#include <cstdlib>
 #include <deal.II/base/mpi.h>
-
 #include <gtest/gtest.h>
 #include <omp.h>
-
-#include <cstdlib>
 
 int
 main(int argc, char **argv)

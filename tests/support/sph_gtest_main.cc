@@ -2,10 +2,9 @@
 // (SPHCAST_TEST_THREADS overrides): ctest runs suites side by side, and
 // OpenMP threads spin-waiting on an oversubscribed machine make small scenes
 // ten times slower. Results are reproducible for a given thread count.
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <omp.h>
-
-#include <cstdlib>
 
 int
 main(int argc, char **argv)

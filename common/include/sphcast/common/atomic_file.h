@@ -15,7 +15,7 @@ namespace sphcast
    * Throws std::runtime_error when the file cannot be written.
    */
   void
-  write_file_atomically(const std::string                        &path,
+  write_file_atomically(const std::string                         &path,
                         const std::function<void(std::ostream &)> &writer);
 
   /**

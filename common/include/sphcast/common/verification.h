@@ -54,9 +54,9 @@ namespace sphcast
     c.quantity  = quantity;
     c.value     = value;
     c.reference = reference;
-    c.error     = reference != 0. ? std::abs(value - reference) /
-                                  std::abs(reference) :
-                                    std::abs(value - reference);
+    c.error     = reference != 0. ?
+                    std::abs(value - reference) / std::abs(reference) :
+                    std::abs(value - reference);
     c.tolerance = tolerance;
     return c;
   }
