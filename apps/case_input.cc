@@ -206,4 +206,33 @@ namespace sphcast
           prm.leave_subsection();
       }
   }
+
+  std::string
+  read_case(dealii::ParameterHandler &prm,
+            const CommandLine        &command_line,
+            const CaseKind            kind)
+  {
+    const std::string name = kind == CaseKind::run ? "run" : "mould";
+    if (command_line.arguments.size() != 1)
+      throw InputError("command line",
+                       name,
+                       "needs exactly one case file",
+                       "sphcast " + name + " CASE.prm [options]");
+    const std::string file = command_line.arguments[0];
+    declare_case_parameters(prm, kind);
+    read_case_file(prm, file, command_line);
+    return file;
+  }
+
+  std::string
+  output_directory(dealii::ParameterHandler &prm,
+                   const CommandLine        &command_line)
+  {
+    if (!command_line.output_directory.empty())
+      return command_line.output_directory;
+    prm.enter_subsection("Output");
+    const std::string d = prm.get("Directory");
+    prm.leave_subsection();
+    return d.empty() ? "results/" + prm.get("Case name") : d;
+  }
 } // namespace sphcast

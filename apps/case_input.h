@@ -32,6 +32,22 @@ namespace sphcast
   read_case_file(dealii::ParameterHandler &prm,
                  const std::string        &file,
                  const CommandLine        &command_line);
+  /**
+   * The common start of `sphcast run` and `sphcast mould`: check that the
+   * command line names exactly one case file, declare the parameters of
+   * @p kind and read the file with the command line's overrides. Returns
+   * the file name.
+   */
+  std::string
+  read_case(dealii::ParameterHandler &prm,
+            const CommandLine        &command_line,
+            CaseKind                  kind);
+
+  /// Where a run writes: --output, else Output/Directory, else
+  /// results/<Case name>.
+  std::string
+  output_directory(dealii::ParameterHandler &prm,
+                   const CommandLine        &command_line);
 } // namespace sphcast
 
 #endif

@@ -23,18 +23,6 @@ namespace sphcast
 {
   namespace
   {
-    /// --output, else Output/Directory, else results/<Case name>.
-    std::string
-    output_directory(dealii::ParameterHandler &prm, const CommandLine &cl)
-    {
-      if (!cl.output_directory.empty())
-        return cl.output_directory;
-      prm.enter_subsection("Output");
-      const std::string d = prm.get("Directory");
-      prm.leave_subsection();
-      return d.empty() ? "results/" + prm.get("Case name") : d;
-    }
-
     /// What the case models, for summary.json.
     std::vector<std::string>
     physics_of(const fem::MouldSettings &s)
@@ -369,15 +357,8 @@ namespace sphcast
   int
   run_mould_command(const CommandLine &cl)
   {
-    if (cl.arguments.size() != 1)
-      throw InputError("command line",
-                       "mould",
-                       "needs exactly one case file",
-                       "sphcast mould CASE.prm [options]");
-    const std::string        file = cl.arguments[0];
     dealii::ParameterHandler prm;
-    declare_case_parameters(prm, CaseKind::mould);
-    read_case_file(prm, file, cl);
+    const std::string        file = read_case(prm, cl, CaseKind::mould);
     const fem::MouldSettings settings =
       fem::parse_mould_parameters(prm, file, true);
     if (settings.dim == 2)

@@ -31,19 +31,6 @@ namespace sphcast
 {
   namespace
   {
-    /// Where a run writes: --output, else Output/Directory, else
-    /// results/<Case name>.
-    std::string
-    output_directory(dealii::ParameterHandler &prm, const CommandLine &cl)
-    {
-      if (!cl.output_directory.empty())
-        return cl.output_directory;
-      prm.enter_subsection("Output");
-      const std::string d = prm.get("Directory");
-      prm.leave_subsection();
-      return d.empty() ? "results/" + prm.get("Case name") : d;
-    }
-
     /**
      * The first particle whose state is not finite, as "particle ID
      * (index I): QUANTITY = VALUE", or empty when all are finite. A NaN must
@@ -782,15 +769,8 @@ namespace sphcast
   int
   run_scene_command(const CommandLine &cl)
   {
-    if (cl.arguments.size() != 1)
-      throw InputError("command line",
-                       "run",
-                       "needs exactly one case file",
-                       "sphcast run CASE.prm [options]");
-    const std::string        file = cl.arguments[0];
     dealii::ParameterHandler prm;
-    declare_case_parameters(prm, CaseKind::run);
-    read_case_file(prm, file, cl);
+    const std::string        file = read_case(prm, cl, CaseKind::run);
     if (prm.get_integer("Dimension") == 2)
       return run_scene<2>(prm, cl, file);
     return run_scene<3>(prm, cl, file);

@@ -162,6 +162,20 @@ namespace sphcast
             const VectorType &b,
             const bool        rebuild_amg);
 
+      /**
+       * Add the coupled heat pending on face @p f of @p cell, times
+       * @p scale (1: joules for the theta scheme, 1/dt: watts for ARKODE),
+       * to @p cell_rhs as `Q_p phi_i(x_p)`, which sums to Q_p over i.
+       * Returns the total added.
+       */
+      double
+      add_pending_heat(
+        const typename DoFHandler<dim>::active_cell_iterator &cell,
+        const unsigned int                                    f,
+        FEFaceValues<dim>                                    &fe_face,
+        const double                                          scale,
+        Vector<double>                                       &cell_rhs) const;
+
       void
       advance_theta(const double dt);
       void
@@ -900,20 +914,8 @@ namespace sphcast
                 const unsigned int id = cell->face(f)->boundary_id();
                 if (heat_pending && is_cavity[id])
                   {
-                    // Coupled heat: Q_p phi_i(x_p) sums to Q_p over i.
-                    fe_face.reinit(cell, f);
-                    const unsigned int first =
-                      if_first.at(cell->active_cell_index() *
-                                    GeometryInfo<dim>::faces_per_cell +
-                                  f);
-                    for (unsigned int q = 0; q < face_quadrature.size(); ++q)
-                      {
-                        const double Q =
-                          pending_heat[if_local_global[first + q]];
-                        boundary_heat += Q;
-                        for (unsigned int i = 0; i < n; ++i)
-                          cell_rhs(i) += Q * fe_face.shape_value(i, q);
-                      }
+                    boundary_heat +=
+                      add_pending_heat(cell, f, fe_face, 1., cell_rhs);
                     continue;
                   }
                 const int c = condition_of_boundary[id];
@@ -956,6 +958,33 @@ namespace sphcast
       rhs.compress(VectorOperation::add);
       return {Utilities::MPI::sum(boundary_heat, comm),
               Utilities::MPI::sum(source_heat, comm)};
+    }
+
+
+
+    template <int dim>
+    double
+    MouldSolver<dim>::Impl::add_pending_heat(
+      const typename DoFHandler<dim>::active_cell_iterator &cell,
+      const unsigned int                                    f,
+      FEFaceValues<dim>                                    &fe_face,
+      const double                                          scale,
+      Vector<double>                                       &cell_rhs) const
+    {
+      fe_face.reinit(cell, f);
+      const unsigned int first =
+        if_first.at(cell->active_cell_index() *
+                      GeometryInfo<dim>::faces_per_cell +
+                    f);
+      double total = 0.;
+      for (unsigned int q = 0; q < fe_face.n_quadrature_points; ++q)
+        {
+          const double Q = pending_heat[if_local_global[first + q]] * scale;
+          total += Q;
+          for (unsigned int i = 0; i < cell_rhs.size(); ++i)
+            cell_rhs(i) += Q * fe_face.shape_value(i, q);
+        }
+      return total;
     }
 
 
@@ -1161,19 +1190,8 @@ namespace sphcast
                 const unsigned int id = cell->face(fc)->boundary_id();
                 if (heat_pending && is_cavity[id])
                   {
-                    fe_face.reinit(cell, fc);
-                    const unsigned int first =
-                      if_first.at(cell->active_cell_index() *
-                                    GeometryInfo<dim>::faces_per_cell +
-                                  fc);
-                    for (unsigned int q = 0; q < face_quadrature.size(); ++q)
-                      {
-                        const double P =
-                          pending_heat[if_local_global[first + q]] / arkode_dt;
-                        boundary_rate += P;
-                        for (unsigned int i = 0; i < n; ++i)
-                          cell_f(i) += P * fe_face.shape_value(i, q);
-                      }
+                    boundary_rate += add_pending_heat(
+                      cell, fc, fe_face, 1. / arkode_dt, cell_f);
                     continue;
                   }
                 const int c = condition_of_boundary[id];
