@@ -144,6 +144,37 @@ namespace sphcast
 
     if (kind == CaseKind::run)
       {
+        prm.enter_subsection("Output");
+        prm.declare_entry(
+          "Interval at rest",
+          "0.0",
+          Double(0.),
+          "Simulated time between two field outputs once the melt is at "
+          "rest (after Flow/End time) [s]: solidification takes minutes "
+          "where the fill took seconds; 0: the same as Interval.");
+        prm.declare_entry(
+          "Checkpoint interval",
+          "0.0",
+          Double(0.),
+          "Simulated time between two checkpoints [s] (OUTPUT/checkpoint/"
+          "checkpoint.h5, HDF5, replaced atomically, so the last good one "
+          "survives a kill); 0: none on this count. A completed run always "
+          "writes a final one. `sphcast run CASE --restart OUTPUT` "
+          "continues from it.");
+        prm.declare_entry("Checkpoint step interval",
+                          "0",
+                          Integer(0),
+                          "Steps between two checkpoints [-] (coupling steps "
+                          "with a mould, SPH steps otherwise); 0: none on "
+                          "this count.");
+        prm.declare_entry("Checkpoint wall-clock interval",
+                          "0.0",
+                          Double(0.),
+                          "Wall-clock time between two checkpoints [s]; 0: "
+                          "none on this count. Useful for long runs on "
+                          "machines that may stop; a checkpoint taken on "
+                          "this count continues as bitwise as any other.");
+        prm.leave_subsection();
         declare_sph_parameters(prm);
         declare_heat_parameters(prm);
         declare_coupling_parameters(prm);

@@ -59,12 +59,14 @@ namespace sphcast
           cl.output_directory = value_of(i, argc, argv, a);
         else if (a == "--quick")
           cl.quick = true;
+        else if (a == "--restart")
+          cl.restart_directory = value_of(i, argc, argv, a);
         else if (a.size() > 1 && a[0] == '-')
           throw InputError(where,
                            a,
                            "unknown option",
                            "--set, --threads, --output, --quick, "
-                           "--help, --version");
+                           "--restart, --help, --version");
         else if (cl.command.empty())
           cl.command = a;
         else
@@ -72,6 +74,13 @@ namespace sphcast
       }
     if (cl.command.empty())
       cl.command = "help";
+    // Only a scene run writes checkpoints; elsewhere the option would be
+    // silently ignored.
+    if (!cl.restart_directory.empty() && cl.command != "run")
+      throw InputError(where,
+                       "--restart " + cl.restart_directory,
+                       "only `sphcast run` continues from a checkpoint",
+                       "sphcast run CASE.prm --restart DIR");
     return cl;
   }
 } // namespace sphcast

@@ -24,6 +24,10 @@ namespace sphcast
     std::string output_directory;
     /// `--quick`: the short variant of verify/bench (for tests and CI).
     bool quick = false;
+    /// `--restart DIR`: continue `sphcast run` from the checkpoint in DIR
+    /// (a run's output directory or its checkpoint/ folder); empty: start
+    /// from the beginning.
+    std::string restart_directory;
   };
 
   /**

@@ -34,6 +34,9 @@ Options:
   --output DIR                 output directory (default: Output/Directory,
                                else results/<Case name>)
   --quick                      short variants of verify and bench
+  --restart DIR                run: continue from the checkpoint of a run
+                               (DIR: its output directory or DIR/checkpoint);
+                               output continues in DIR unless --output
 
 Exit status: 0 success, 1 failed run or verification, 2 bad input.
 Cases: input/*.prm. Outputs: summary.json, log.txt, parameters.prm, *.csv,

@@ -44,9 +44,9 @@ namespace sphcast
       "is short against the interface time scale, docs/verification.md). "
       "Implicit: fixed-point iterations with Aitken relaxation until the "
       "melt sees the mould temperatures of the end of the step (stiff "
-      "interfaces: chills, h >= 1e4); needs a scene at rest (Flow/Enabled = "
-      "false, no inlets, outlets or pistons) and a mould without adaptive "
-      "refinement.");
+      "interfaces: chills, h >= 1e4); each iteration redoes the step's K SPH "
+      "sub-steps (flow, inflow, outflow included) and its FEM step from an "
+      "in-memory snapshot; needs a mould without adaptive refinement.");
     prm.declare_entry("Relaxation",
                       "0.5",
                       Double(0., 1.),
@@ -180,27 +180,13 @@ namespace sphcast
   {
     if (coupling.scheme != coupling::CouplingScheme::implicit_fixed_point)
       return;
-    const std::string allowed =
-      "Coupling/Scheme = Explicit, or a thermal-only scene at rest";
-    if (scene.flow_enabled)
-      throw InputError(file,
-                       "Coupling/Scheme",
-                       "Implicit reruns the coupling step's SPH sub-steps "
-                       "from saved thermal arrays, which needs particles at "
-                       "rest, but Flow/Enabled = true",
-                       allowed);
-    if (!scene.inlets.empty() || !scene.outlets.empty() ||
-        !scene.pistons.empty())
-      throw InputError(file,
-                       "Coupling/Scheme",
-                       "Implicit needs a scene whose particles neither "
-                       "appear, leave nor move (no inlets, outlets, pistons)",
-                       allowed);
+    (void)scene;
     if (mould.adaptive_refinement)
       throw InputError(file,
                        "Coupling/Scheme",
-                       "Implicit mirrors the mould node by node in a trial "
-                       "solver, which adaptive refinement would break",
+                       "Implicit goes back to a snapshot of the mould's "
+                       "temperatures every iteration, which holds no mesh; "
+                       "adaptive refinement changes the mesh",
                        "Coupling/Scheme = Explicit, or "
                        "Mould/Refinement/Adaptive = false");
   }

@@ -32,8 +32,9 @@ namespace sphcast
 
   /**
    * Check the coupling against the scene and the mould it couples: the
-   * implicit scheme needs particles at rest (Flow/Enabled = false, no
-   * inlets, outlets, pistons) and a mould without adaptive refinement.
+   * implicit scheme needs a mould without adaptive refinement (its
+   * iterations roll the mould back to a snapshot); any scene, flowing or
+   * at rest, will do.
    * Throws InputError(file, "Coupling/Scheme", ...). Call before building
    * coupling::MeltMouldCoupling (which checks the same with
    * std::invalid_argument).

@@ -91,6 +91,19 @@ namespace sphcast
     return name;
   }
 
+  template <int dim>
+  void
+  ParticleOutput<dim>::restore_collection(
+    std::vector<std::pair<double, std::string>> written)
+  {
+    records = std::move(written);
+    write_file_atomically(
+      (std::filesystem::path(directory) / (stem + ".pvd")).string(),
+      [this](std::ostream &out) {
+        dealii::DataOutBase::write_pvd_record(out, records);
+      });
+  }
+
   template class ParticleOutput<2>;
   template class ParticleOutput<3>;
 } // namespace sphcast

@@ -43,6 +43,22 @@ namespace sphcast
       return static_cast<unsigned int>(records.size());
     }
 
+    /// (time [s], VTU file name) of every file written, in order.
+    const std::vector<std::pair<double, std::string>> &
+    collection() const
+    {
+      return records;
+    }
+
+    /**
+     * Continue a series (restart): take @p written as the files written so
+     * far and rewrite the PVD collection with them, so that entries a
+     * killed run added after its checkpoint vanish; the next write() gets
+     * the next number.
+     */
+    void
+    restore_collection(std::vector<std::pair<double, std::string>> written);
+
   private:
     std::string                                 directory;
     std::string                                 stem;

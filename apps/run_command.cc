@@ -1,10 +1,13 @@
 // `sphcast run CASE.prm`: an SPH scene, with the mould and the coupling when
 // the case has a mould.
+#include "benchmarks.h"
 #include "case_input.h"
+#include "checkpoint_file.h"
 #include "commands.h"
 #include "coupling_parameters.h"
 #include "heat_parameters.h"
 #include "particle_output.h"
+#include "run_checkpoint.h"
 #include "run_output.h"
 #include "sph_parameters.h"
 
@@ -16,9 +19,12 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <regex>
 #include <sphcast/common/atomic_file.h>
 #include <sphcast/common/input_error.h>
 #include <sphcast/common/progress.h>
+#include <sphcast/common/section_timer.h>
+#include <sphcast/common/state_archive.h>
 #include <sphcast/coupling/melt_mould_coupling.h>
 #include <sphcast/fem/mould_settings.h>
 #include <sphcast/fem/mould_solver.h>
@@ -183,6 +189,88 @@ namespace sphcast
       sph::Vec<dim>                            lo, hi;
     };
 
+    /// (time, file) records as a StateArchive entry pair under @p name.
+    void
+    put_records(StateArchive                                      &a,
+                const std::string                                 &name,
+                const std::vector<std::pair<double, std::string>> &records)
+    {
+      std::vector<double> times;
+      std::string         files;
+      for (const auto &[t, f] : records)
+        {
+          times.push_back(t);
+          files += f + '\n';
+        }
+      a.put_reals(name + "/times", std::move(times));
+      a.put_text(name + "/files", std::move(files));
+    }
+
+    std::vector<std::pair<double, std::string>>
+    get_records(const StateArchive &a, const std::string &name)
+    {
+      const auto        &times = a.reals(name + "/times");
+      std::istringstream files(a.text(name + "/files"));
+      std::vector<std::pair<double, std::string>> records;
+      std::string                                 f;
+      for (const double t : times)
+        {
+          std::getline(files, f);
+          records.emplace_back(t, f);
+        }
+      return records;
+    }
+
+    /// A CSV series' rows as one flat array (row-major) and a column count.
+    void
+    put_rows(StateArchive &a, const std::string &name, const CsvSeries &csv)
+    {
+      std::vector<double> flat;
+      std::size_t         width = 0;
+      for (const auto &row : csv.all_rows())
+        {
+          width = row.size();
+          flat.insert(flat.end(), row.begin(), row.end());
+        }
+      a.put_reals(name + "/rows", std::move(flat));
+      a.put_integer(name + "/columns", static_cast<std::int64_t>(width));
+    }
+
+    void
+    get_rows(const StateArchive &a, const std::string &name, CsvSeries &csv)
+    {
+      const auto                      &flat  = a.reals(name + "/rows");
+      const std::size_t                width = a.integer(name + "/columns");
+      std::vector<std::vector<double>> rows;
+      for (std::size_t k = 0; width > 0 && k + width <= flat.size(); k += width)
+        rows.emplace_back(flat.begin() + k, flat.begin() + k + width);
+      csv.restore_rows(std::move(rows));
+    }
+
+    /**
+     * Remove the ParaView files of @p directory numbered @p first_unused or
+     * higher: what a killed run wrote after its checkpoint, which the
+     * restarted run writes again (and which would otherwise linger beside
+     * the series).
+     */
+    void
+    remove_files_after(const std::string &directory,
+                       const std::string &stem,
+                       const unsigned int first_unused)
+    {
+      const std::regex name(stem + "_([0-9]{5})(\\.[0-9]{4})?\\.p?vtu");
+      std::error_code  ec;
+      for (const auto &entry :
+           std::filesystem::directory_iterator(directory, ec))
+        {
+          std::smatch       m;
+          const std::string f = entry.path().filename().string();
+          if (std::regex_match(f, m, name) &&
+              std::stoul(m[1].str()) >= first_unused)
+            std::filesystem::remove(entry.path(), ec);
+        }
+    }
+
     template <int dim>
     int
     run_scene(dealii::ParameterHandler &prm,
@@ -200,9 +288,42 @@ namespace sphcast
       const double max_step = prm.get_double("Time step");
       prm.leave_subsection();
       prm.enter_subsection("Output");
-      const double field_interval = prm.get_double("Interval");
-      const double probe_interval = prm.get_double("Probe interval");
+      const double field_interval      = prm.get_double("Interval");
+      const double rest_interval       = prm.get_double("Interval at rest");
+      const double probe_interval      = prm.get_double("Probe interval");
+      const double checkpoint_interval = prm.get_double("Checkpoint interval");
+      const long checkpoint_steps = prm.get_integer("Checkpoint step interval");
+      const double checkpoint_wall =
+        prm.get_double("Checkpoint wall-clock interval");
       prm.leave_subsection();
+
+      // A restart reads its checkpoint and compares the case before
+      // anything is built or written: a different physics is refused with
+      // one line (exit 2).
+      const bool   restarting = !cl.restart_directory.empty();
+      StateArchive restart_state;
+      std::string  restart_file;
+      if (restarting)
+        {
+          restart_file = run_checkpoint::find(cl.restart_directory);
+          try
+            {
+              restart_state = read_state_file(restart_file);
+              if (!restart_state.contains("run/format") ||
+                  restart_state.text("run/format") !=
+                    "sphcast run checkpoint 1")
+                throw std::runtime_error("not a checkpoint of sphcast run");
+            }
+          catch (const std::runtime_error &e)
+            {
+              throw InputError("command line",
+                               "--restart " + cl.restart_directory,
+                               "cannot read " + restart_file + ": " + e.what(),
+                               "a checkpoint written by sphcast run");
+            }
+          run_checkpoint::check_same_physics(
+            restart_state.text("run/parameters"), prm, file, restart_file);
+        }
       if (max_step > 0 &&
           (scene.max_time_step <= 0 || max_step < scene.max_time_step))
         scene.max_time_step = max_step;
@@ -260,25 +381,65 @@ namespace sphcast
             sim, heat_module, *mould, coupling_settings, &mould_settings);
         }
 
+      if (restarting)
+        {
+          // The state of another scene is refused like other bad input,
+          // before the output directory is touched.
+          try
+            {
+              sim.load_state(restart_state);
+              if (mould)
+                mould->load_state(restart_state);
+              if (coupler)
+                coupler->load_state(restart_state);
+            }
+          catch (const std::exception &e)
+            {
+              throw InputError("command line",
+                               "--restart " + cl.restart_directory,
+                               std::string("the checkpoint does not fit this "
+                                           "case: ") +
+                                 e.what(),
+                               "a checkpoint of this case");
+            }
+        }
+
       const std::string case_name = prm.get("Case name");
-      RunOutput         out(output_directory(prm, cl), case_name);
+      // A restart continues in the run's directory unless told otherwise.
+      const std::string output_dir =
+        restarting && cl.output_directory.empty() ?
+          run_checkpoint::run_directory_of(restart_file) :
+          output_directory(prm, cl);
+      RunOutput out(output_dir, case_name, restarting);
       out.write_parameters(prm);
-      {
-        std::ostringstream s;
-        s << "sphcast run " << file << ": " << dim << "D, "
-          << sim.n_fluid_particles() << " fluid of "
-          << sim.particles().n_particles()
-          << " particles, dp = " << sim.particle_spacing()
-          << " m, h = " << sim.smoothing_length()
-          << " m, c0 = " << sim.sound_speed() << " m/s, output in "
-          << out.directory();
-        if (mould)
-          s << "\n  mould: " << mould->n_cells() << " cells, "
-            << mould->n_dofs() << " DoFs; " << coupler->n_mould_wall_particles()
-            << " wall particles stand for it; K = "
-            << coupling_settings.sph_steps_per_coupling_step;
-        out.log(s.str());
-      }
+      const std::string checkpoint_file =
+        run_checkpoint::file_in(out.directory());
+      if (restarting)
+        {
+          std::ostringstream m;
+          m << "sphcast run " << file << ": restart from " << restart_file
+            << " at t = " << sim.time() << " s, step " << sim.n_steps()
+            << "; output continues in " << out.directory();
+          out.log(m.str());
+        }
+      else
+        {
+          std::ostringstream s;
+          s << "sphcast run " << file << ": " << dim << "D, "
+            << sim.n_fluid_particles() << " fluid of "
+            << sim.particles().n_particles()
+            << " particles, dp = " << sim.particle_spacing()
+            << " m, h = " << sim.smoothing_length()
+            << " m, c0 = " << sim.sound_speed() << " m/s, output in "
+            << out.directory();
+          if (mould)
+            s << "\n  mould: " << mould->n_cells() << " cells, "
+              << mould->n_dofs() << " DoFs; "
+              << coupler->n_mould_wall_particles()
+              << " wall particles stand for it; K = "
+              << coupling_settings.sph_steps_per_coupling_step;
+          out.log(s.str());
+        }
 
       ParticleOutput<dim> particle_output(out.directory(), "particles");
       std::vector<std::pair<double, std::string>> mould_records;
@@ -314,6 +475,7 @@ namespace sphcast
       auto   write_fields    = [&]() {
         if (sim.time() == last_field_time)
           return;
+        SectionTimer::Scope timer("output");
         last_field_time = sim.time();
         particle_output.write(sim.particles(), sim.time(), casting_fields());
         if (mould)
@@ -327,7 +489,8 @@ namespace sphcast
             });
           }
       };
-      write_fields();
+      if (!restarting)
+        write_fields();
       auto &ledger = out.csv("ledger",
                              {"time_s",
                               "kinetic_energy_J",
@@ -357,8 +520,9 @@ namespace sphcast
                         d.max_density_error,
                         static_cast<double>(d.n_leaked)});
       };
-      const sph::Diagnostics initial = sim.diagnostics();
-      add_ledger_row(initial);
+      sph::Diagnostics initial = sim.diagnostics();
+      if (!restarting)
+        add_ledger_row(initial);
 
       // Thermal ledger: the melt's energy, what went to walls and mould.
       CsvSeries *thermal_csv = nullptr;
@@ -430,7 +594,8 @@ namespace sphcast
                 peak_wall_time = sim.time();
               }
       };
-      add_thermal_rows();
+      if (!restarting)
+        add_thermal_rows();
 
       // Solidification milestones, from the particles (cheap: one pass).
       // Melt is fluid or frozen; the inlet buffer has not been poured yet.
@@ -473,6 +638,146 @@ namespace sphcast
       double             deepest_wall_contact = 0.;
       double             max_mass_error       = 0.;
       unsigned long long particle_steps       = 0;
+
+      // Checkpoints. The run's own state (output schedule, series rows,
+      // peaks, milestones, counters) goes into the checkpoint beside that of
+      // the simulation, mould and coupling, so that a restarted run writes
+      // the same rows and summary as one that never stopped.
+      double        wall_before          = 0.; // of the runs before a restart
+      unsigned long loop_steps           = 0;
+      unsigned long last_checkpoint_step = 0;
+      double        last_checkpoint_wall = 0.;
+      double        last_checkpoint_time = nan;
+      auto          save_run_state       = [&](StateArchive &a) {
+        a.put_text("run/format", "sphcast run checkpoint 1");
+        a.put_text("run/parameters", run_checkpoint::parameter_text(prm));
+        {
+          std::ostringstream prm_text;
+          prm.print_parameters(prm_text, dealii::ParameterHandler::ShortPRM);
+          a.put_text("run/parameters_prm", prm_text.str());
+        }
+        a.put_text("run/case_file", file);
+        put_records(a, "run/particle_output", particle_output.collection());
+        put_records(a, "run/mould_output", mould_records);
+        put_rows(a, "run/csv/ledger", ledger);
+        if (thermal_csv)
+          put_rows(a, "run/csv/thermal", *thermal_csv);
+        if (probe_csv)
+          put_rows(a, "run/csv/mould_probes", *probe_csv);
+        a.put_reals("run/schedule",
+                    {last_field_time,
+                     last_ledger_time,
+                     last_thermal_time,
+                     next_field,
+                     next_probe});
+        a.put_reals("run/initial_mechanical_energy",
+                    {initial.kinetic_energy,
+                     initial.potential_energy,
+                     initial.elastic_energy});
+        a.put_reals("run/milestones",
+                    {time_fully_solid,
+                     time_first_solid,
+                     max_solid,
+                     peak_wall,
+                     peak_wall_time,
+                     last_step_error,
+                     fill_time,
+                     fill_max,
+                     deepest_wall_contact,
+                     max_mass_error});
+        a.put_reals("run/peak_probe", peak_probe);
+        a.put_integers("run/counters",
+                       {static_cast<std::int64_t>(n_wall_contact_checks),
+                        static_cast<std::int64_t>(max_wall_contacts),
+                        static_cast<std::int64_t>(particle_steps),
+                        static_cast<std::int64_t>(loop_steps)});
+        // Not state proper: the wall time that a restart adds up.
+        a.put_real("run/wall_time_s", wall_before + progress.elapsed());
+      };
+      auto load_run_state = [&](const StateArchive &a) {
+        particle_output.restore_collection(
+          get_records(a, "run/particle_output"));
+        mould_records = get_records(a, "run/mould_output");
+        if (mould)
+          write_file_atomically(out.path("mould.pvd"), [&](std::ostream &o) {
+            dealii::DataOutBase::write_pvd_record(o, mould_records);
+          });
+        remove_files_after(out.directory(),
+                           "particles",
+                           particle_output.n_outputs());
+        remove_files_after(out.directory(),
+                           "mould",
+                           static_cast<unsigned>(mould_records.size()));
+        get_rows(a, "run/csv/ledger", ledger);
+        if (thermal_csv)
+          get_rows(a, "run/csv/thermal", *thermal_csv);
+        if (probe_csv)
+          get_rows(a, "run/csv/mould_probes", *probe_csv);
+        const auto &schedule     = a.reals("run/schedule");
+        last_field_time          = schedule.at(0);
+        last_ledger_time         = schedule.at(1);
+        last_thermal_time        = schedule.at(2);
+        next_field               = schedule.at(3);
+        next_probe               = schedule.at(4);
+        const auto &e0           = a.reals("run/initial_mechanical_energy");
+        initial.kinetic_energy   = e0.at(0);
+        initial.potential_energy = e0.at(1);
+        initial.elastic_energy   = e0.at(2);
+        const auto &m            = a.reals("run/milestones");
+        time_fully_solid         = m.at(0);
+        time_first_solid         = m.at(1);
+        max_solid                = m.at(2);
+        peak_wall                = m.at(3);
+        peak_wall_time           = m.at(4);
+        last_step_error          = m.at(5);
+        fill_time                = m.at(6);
+        fill_max                 = m.at(7);
+        deepest_wall_contact     = m.at(8);
+        max_mass_error           = m.at(9);
+        peak_probe               = a.reals("run/peak_probe");
+        const auto &c            = a.integers("run/counters");
+        n_wall_contact_checks    = static_cast<std::size_t>(c.at(0));
+        max_wall_contacts        = static_cast<std::size_t>(c.at(1));
+        particle_steps           = static_cast<unsigned long long>(c.at(2));
+        loop_steps               = static_cast<unsigned long>(c.at(3));
+        wall_before              = a.real("run/wall_time_s");
+        // The series as they stood at the checkpoint: rows a killed run
+        // wrote after it vanish now.
+        out.flush_csv();
+      };
+      auto write_checkpoint = [&]() {
+        std::filesystem::create_directories(
+          run_checkpoint::directory_in(out.directory()));
+        StateArchive a;
+        sim.save_state(a);
+        if (mould)
+          mould->save_state(a);
+        if (coupler)
+          coupler->save_state(a);
+        save_run_state(a);
+        write_state_file(checkpoint_file, a);
+        last_checkpoint_time = sim.time();
+        last_checkpoint_step = loop_steps;
+        last_checkpoint_wall = progress.elapsed();
+      };
+      if (restarting)
+        {
+          load_run_state(restart_state);
+          last_checkpoint_time = sim.time();
+          last_checkpoint_step = loop_steps;
+          restart_state.clear();
+        }
+      // Simulated-time checkpoints fall on multiples of the interval.
+      double next_checkpoint =
+        checkpoint_interval > 0. ?
+          checkpoint_interval *
+            (std::floor(sim.time() / checkpoint_interval + 1e-9) + 1.) :
+          std::numeric_limits<double>::infinity();
+      // The profile covers the time loop: what no section of the SPH step,
+      // the coupling, the FEM or the output claims (health checks, ledger
+      // rows in memory, progress) is "run_other".
+      SectionTimer::reset();
+      SectionTimer::Scope loop_timer("run_other");
       while (sim.time() < end_time * (1. - 1e-12))
         {
           const unsigned long steps_before = sim.n_steps();
@@ -574,6 +879,7 @@ namespace sphcast
             field_interval > 0 && sim.time() >= next_field - 1e-15;
           if (probe_now || field_now)
             {
+              SectionTimer::Scope timer("output");
               add_ledger_row(d);
               add_thermal_rows();
               while (next_probe <= sim.time())
@@ -583,11 +889,46 @@ namespace sphcast
             {
               write_fields();
               out.flush_csv();
+              // Past Flow/End time the melt rests and changes slowly.
+              const double interval =
+                rest_interval > 0. && scene.flow_end_time > 0. &&
+                    sim.time() >= scene.flow_end_time ?
+                  rest_interval :
+                  field_interval;
               while (next_field <= sim.time())
-                next_field += field_interval;
+                next_field += interval;
+            }
+
+          ++loop_steps;
+          const bool checkpoint_now =
+            sim.time() >= next_checkpoint * (1. - 1e-12) ||
+            (checkpoint_steps > 0 &&
+             loop_steps - last_checkpoint_step >=
+               static_cast<unsigned long>(checkpoint_steps)) ||
+            (checkpoint_wall > 0. &&
+             progress.elapsed() - last_checkpoint_wall >= checkpoint_wall);
+          // The last step's checkpoint is the final one, below.
+          if (checkpoint_now && sim.time() < end_time * (1. - 1e-12))
+            {
+              write_checkpoint();
+              while (next_checkpoint <= sim.time() * (1. + 1e-12))
+                next_checkpoint += checkpoint_interval;
             }
         }
+      // The final checkpoint holds the state before the final output rows,
+      // as one inside the loop does: a restart from it with a later End
+      // time continues as the longer run would have. A failed run keeps the
+      // last good one (its own state is what failed).
+      if (failure.empty())
+        write_checkpoint();
+      else
+        failure += std::isnan(last_checkpoint_time) ?
+                     std::string("; no checkpoint was written") :
+                     "; the last good checkpoint is " + checkpoint_file +
+                       " (t = " + std::to_string(last_checkpoint_time) +
+                       " s; continue with --restart " + out.directory() + ")";
       progress.finish(sim.time(), sim.n_steps());
+      loop_timer.switch_to(SectionTimer::section("output"));
       if (!non_finite)
         {
           // The last state (also of a leak: where the particle went is the
@@ -600,7 +941,7 @@ namespace sphcast
       out.flush_csv();
 
       const sph::Diagnostics d    = sim.diagnostics();
-      const double           wall = progress.elapsed();
+      const double           wall = wall_before + progress.elapsed();
       auto                  &s    = out.summary();
       s["dim"]                    = dim;
       s["status"]                 = failure.empty() ? "completed" : "failed";
@@ -614,7 +955,19 @@ namespace sphcast
       s["mould_dofs"]                = mould ? mould->n_dofs() : 0ul;
       s["particle_steps_per_second"] = wall > 0 ? particle_steps / wall : 0.;
       s["peak_memory_bytes"]         = peak_memory_bytes();
+      s["profile"]                   = run_profile_json();
       s["bytes_per_particle"]        = sim.bytes_per_particle();
+      if (coupler && coupling_settings.scheme ==
+                       coupling::CouplingScheme::implicit_fixed_point)
+        {
+          const unsigned n         = coupler->ledger().n_steps();
+          s["coupling_iterations"] = {
+            {"total", coupler->total_iterations()},
+            {"max_per_step", coupler->max_iterations_per_step()},
+            {"mean_per_step",
+             n > 0 ? static_cast<double>(coupler->total_iterations()) / n : 0.},
+            {"unconverged_steps", coupler->n_unconverged_steps()}};
+        }
       if (coupler)
         {
           s["energy_balance_relative_error"] =

@@ -7,7 +7,8 @@
 namespace sphcast
 {
   RunOutput::RunOutput(const std::string &directory,
-                       const std::string &case_name)
+                       const std::string &case_name,
+                       const bool         continue_log)
     : dir(directory)
   {
     std::error_code ec;
@@ -17,7 +18,8 @@ namespace sphcast
                                ": " + ec.message());
     // The log is the one file appended as the run goes: a killed run keeps
     // every line up to the kill, which is what a log is for.
-    log_file.open(path("log.txt"), std::ios::trunc);
+    log_file.open(path("log.txt"),
+                  continue_log ? std::ios::app : std::ios::trunc);
     summary_json["case"] = case_name;
   }
 

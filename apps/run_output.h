@@ -20,8 +20,11 @@ namespace sphcast
   class RunOutput
   {
   public:
-    /// Create @p directory (and parents) for the case @p case_name.
-    RunOutput(const std::string &directory, const std::string &case_name);
+    /// Create @p directory (and parents) for the case @p case_name; with
+    /// @p continue_log (restart) the log is appended to, not truncated.
+    RunOutput(const std::string &directory,
+              const std::string &case_name,
+              bool               continue_log = false);
 
     /// The directory [path].
     const std::string &

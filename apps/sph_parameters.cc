@@ -251,6 +251,16 @@ namespace sphcast
       "true",
       Bool(),
       "Solve continuity and momentum; false: the melt rests (thermal only).");
+    prm.declare_entry(
+      "End time",
+      "0",
+      Double(0.),
+      "Time after which the melt is taken to be at rest [s]: continuity and "
+      "momentum stop, velocities are set to zero and the run continues "
+      "thermal only, at the heat's time step (solidification of a filled "
+      "casting takes minutes, the flow's acoustic step is ~1e-5 s); set it "
+      "after the inflow has ended and the melt has settled. 0: the flow "
+      "runs to the end.");
     prm.declare_entry("Kernel",
                       "CubicSpline",
                       Selection("CubicSpline|WendlandC2"),
@@ -506,6 +516,7 @@ namespace sphcast
 
     prm.enter_subsection("Flow");
     s.flow_enabled      = prm.get_bool("Enabled");
+    s.flow_end_time     = prm.get_double("End time");
     s.kernel            = prm.get("Kernel") == "CubicSpline" ?
                             sph::KernelType::cubic_spline :
                             sph::KernelType::wendland_c2;
@@ -579,6 +590,26 @@ namespace sphcast
                                        file,
                                        "Inflow/Piston speed table")});
     prm.leave_subsection();
+    // Melt still pouring in (or a piston still moving) when the flow stops
+    // would freeze in the sprue: refuse it rather than let it happen.
+    if (s.flow_end_time > 0.)
+      {
+        const bool pouring =
+          !s.inlets.empty() &&
+          (rate > 0. || speed.empty() || speed.back().first > s.flow_end_time ||
+           speed.back().second != 0.);
+        bool pushing = false;
+        for (const auto &pi : s.pistons)
+          pushing = pushing || pi.speed_table.empty() ||
+                    pi.speed_table.back().first > s.flow_end_time ||
+                    pi.speed_table.back().second != 0.;
+        if (pouring || pushing)
+          throw InputError(file,
+                           "Flow/End time",
+                           "the flow stops while an inlet or a piston still "
+                           "moves (its speed table must reach 0 before it)",
+                           "0, or after the last entry of the speed tables");
+      }
 
     prm.enter_subsection("Outflow");
     s.outlets =

@@ -150,7 +150,8 @@ namespace sphcast
                 const double       mould_depth,
                 const unsigned int mould_cells,
                 const unsigned int sub_steps,
-                const double       end_time)
+                const double       end_time,
+                CaseCost          *cost = nullptr)
     {
       // The cell list needs a period of at least three support radii.
       const double       W = 8 * dp;
@@ -261,6 +262,13 @@ namespace sphcast
         }
       const double t_end  = scene.coupler->time();
       const double Ts     = scene.mould_surface_temperature() - 273.15;
+      if (cost)
+        {
+          cost->n_particles     = scene.simulation->particles().n_particles();
+          cost->n_sph_steps     = scene.simulation->n_steps();
+          cost->n_dofs          = scene.mould->n_dofs();
+          cost->n_fem_steps     = scene.coupler->ledger().n_steps();
+        }
       const double Ts_ref = exact_surface(t_end);
 
       std::vector<VerificationCheck> rows;
@@ -913,6 +921,25 @@ namespace sphcast
     // DESIGN.md §4 sand at 20 °C, held constant for the analytic solution.
     const Body silica_sand{0.645, 1600., 905., 20.};
   } // namespace
+
+  std::vector<VerificationCheck>
+  coupled_half_spaces_a356_h13(const double       dp,
+                               const unsigned int mould_cells,
+                               const unsigned int sub_steps,
+                               CaseCost          *cost)
+  {
+    return half_spaces("coupled_half_spaces_a356_h13",
+                       a356_liquid,
+                       h13_die,
+                       std::numeric_limits<double>::infinity(),
+                       dp,
+                       0.03,
+                       0.02,
+                       mould_cells,
+                       sub_steps,
+                       1.0,
+                       cost);
+  }
 
   std::vector<VerificationCase>
   verification_cases()

@@ -20,6 +20,28 @@ namespace sphcast
     std::function<std::vector<VerificationCheck>(bool quick)> run;
   };
 
+  /// What a case cost: particles, SPH steps, mould DoFs, coupling steps.
+  struct CaseCost
+  {
+    std::size_t   n_particles = 0;
+    unsigned long n_sph_steps = 0;
+    unsigned long n_dofs      = 0;
+    unsigned long n_fem_steps = 0;
+  };
+
+  /**
+   * The case coupled_half_spaces_a356_h13 (SPH A356 on an FEM H13 die,
+   * perfect contact, 1 s) at spacing @p dp [m], @p mould_cells cells over
+   * the 20 mm mould and @p sub_steps SPH steps per coupling step, for the
+   * resolution and coupling-step sweeps of `sphcast bench`. Fills @p cost
+   * when given.
+   */
+  std::vector<VerificationCheck>
+  coupled_half_spaces_a356_h13(double       dp,
+                               unsigned int mould_cells,
+                               unsigned int sub_steps,
+                               CaseCost    *cost = nullptr);
+
   /// Every verification case, in the order `sphcast verify` runs them.
   std::vector<VerificationCase>
   verification_cases();

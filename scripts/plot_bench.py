@@ -15,6 +15,9 @@ become separate lines.
 
 BENCH_DIR/plots/throughput.png: particle steps per second against the
 number of particles, one line per CSV with both columns.
+BENCH_DIR/plots/fem_scaling.png: seconds per FEM step against DoFs, one line
+per dimension and rank count (mould_fem_ranks.csv, else mould_fem.csv).
+BENCH_DIR/plots/profile.png: share of wall time by phase (profile.csv).
 
 Needs Python 3 with numpy and matplotlib (Debian: python3-numpy,
 python3-matplotlib); falls back to /usr/bin/python3 like plot_run.py.
@@ -32,10 +35,11 @@ import argparse  # noqa: E402
 import numpy as np  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
-RESOLUTION = ("n_particles", "particles", "fluid_particles", "n_cells", "cells",
+RESOLUTION = ("coupling_step_s", "n_particles", "particles", "fluid_particles", "n_cells", "cells",
               "n_dofs", "dofs", "dp_m", "h_m", "dx_m", "spacing_m", "refinement",
               "resolution")
 GROUPING = ("variant", "method", "scheme", "kernel", "degree", "fe_degree", "order",
+            "stefan_number",
             "threads", "n_threads", "ranks", "n_ranks", "dim")
 MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*")
 
@@ -182,6 +186,66 @@ def plot_throughput(csvs, out_dir, dpi):
     return out
 
 
+def plot_fem_scaling(bench, out_dir, dpi):
+    for name in ("mould_fem_ranks.csv", "mould_fem.csv"):
+        path = os.path.join(bench, name)
+        if os.path.exists(path):
+            break
+    else:
+        return None
+    data = read_csv(path)
+    if data is None:
+        return None
+    header, cols = data
+    if "n_dofs" not in cols or "seconds_per_step" not in cols:
+        return None
+    ranks = cols.get("ranks", np.ones_like(cols["n_dofs"]))
+    fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
+    k = 0
+    for d in np.unique(cols["dim"]):
+        for r in np.unique(ranks):
+            m = (cols["dim"] == d) & (ranks == r)
+            if m.any():
+                o = np.argsort(cols["n_dofs"][m])
+                ax.loglog(cols["n_dofs"][m][o], cols["seconds_per_step"][m][o],
+                          marker=MARKERS[k % len(MARKERS)], ms=5, label=f"{d:g}D, {r:g} rank(s)")
+                k += 1
+    ax.set_xlabel("DoFs")
+    ax.set_ylabel("Time per step [s]")
+    ax.set_title("Mould FEM: time per step")
+    ax.grid(True, which="both", alpha=0.25)
+    ax.legend(loc="best")
+    out = os.path.join(out_dir, "fem_scaling.png")
+    fig.savefig(out, dpi=dpi)
+    plt.close(fig)
+    return out
+
+
+def plot_profile(bench, out_dir, dpi):
+    import csv
+    path = os.path.join(bench, "profile.csv")
+    if not os.path.exists(path):
+        return None
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    rows = [r for r in rows if not r["section"].startswith("section:")
+            and r["section"] != "coupling_share_of_step"]
+    if not rows:
+        return None
+    names = [r["section"].replace("_", " ") for r in rows]
+    shares = [100 * float(r["share"]) for r in rows]
+    fig, ax = plt.subplots(figsize=(7.5, 4.2), constrained_layout=True)
+    ax.barh(names[::-1], shares[::-1], color="C0")
+    for y, v in enumerate(shares[::-1]):
+        ax.text(v, y, f" {v:.1f} %", va="center")
+    ax.set_xlabel("Share of wall time [%]")
+    ax.set_title("Profile: coupled gravity plate (shortened)")
+    out = os.path.join(out_dir, "profile.png")
+    fig.savefig(out, dpi=dpi)
+    plt.close(fig)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description="Log-log plots of sphcast benchmark CSVs (into BENCH_DIR/plots/).")
     ap.add_argument("bench", help="the folder `sphcast bench` wrote")
@@ -208,6 +272,14 @@ def main():
             made.append(p)
     except Exception as e:
         failed.append(f"throughput: {type(e).__name__}: {e}")
+    for extra in (plot_fem_scaling, plot_profile):
+        try:
+            p = extra(a.bench, out_dir, a.dpi)
+            if p:
+                made.append(p)
+        except Exception as e:
+            failed.append(f"{extra.__name__}: {type(e).__name__}: {e}")
+            plt.close("all")
     for p in made:
         print(p)
     for f in failed:

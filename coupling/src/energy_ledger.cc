@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sphcast/coupling/energy_ledger.h>
+#include <stdexcept>
 
 namespace sphcast
 {
@@ -82,6 +83,46 @@ namespace sphcast
     EnergyLedger::run_relative_error() const
     {
       return imbalance(melt_total, mould_total, total_outer_loss);
+    }
+
+    void
+    EnergyLedger::save_state(StateArchive      &archive,
+                             const std::string &prefix) const
+    {
+      archive.put_reals(prefix + "values",
+                        {melt_start,
+                         mould_start,
+                         melt_total,
+                         mould_total,
+                         total_outer_loss,
+                         max_step_error,
+                         max_step_abs_error,
+                         max_interface_error,
+                         last_error,
+                         last_abs_error,
+                         last_interface_mismatch});
+      archive.put_integer(prefix + "steps", steps);
+    }
+
+    void
+    EnergyLedger::load_state(const StateArchive &archive,
+                             const std::string  &prefix)
+    {
+      const std::vector<double> &v = archive.reals(prefix + "values");
+      if (v.size() != 11)
+        throw std::runtime_error("the saved energy ledger is damaged");
+      melt_start              = v[0];
+      mould_start             = v[1];
+      melt_total              = v[2];
+      mould_total             = v[3];
+      total_outer_loss        = v[4];
+      max_step_error          = v[5];
+      max_step_abs_error      = v[6];
+      max_interface_error     = v[7];
+      last_error              = v[8];
+      last_abs_error          = v[9];
+      last_interface_mismatch = v[10];
+      steps = static_cast<unsigned int>(archive.integer(prefix + "steps"));
     }
   } // namespace coupling
 } // namespace sphcast

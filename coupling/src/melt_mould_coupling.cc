@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sphcast/common/section_timer.h>
 #include <sphcast/coupling/melt_mould_coupling.h>
 #include <stdexcept>
 
@@ -30,22 +31,11 @@ namespace sphcast
         settings.scheme == CouplingScheme::implicit_fixed_point;
       if (implicit)
         {
-          const sph::SceneSettings &scene = sim.settings();
-          if (scene.flow_enabled || !scene.inlets.empty() ||
-              !scene.outlets.empty() || !scene.pistons.empty())
-            throw std::invalid_argument(
-              "MeltMouldCoupling: the implicit scheme needs a scene at rest "
-              "(Flow/Enabled = false, no inlets, outlets or pistons): its "
-              "trial passes rerun the sub-steps on copies of the thermal "
-              "state, and the flow solver cannot be rolled back");
-          if (mould_settings == nullptr)
-            throw std::invalid_argument(
-              "MeltMouldCoupling: the implicit scheme needs the mould "
-              "settings for its trial solver");
-          if (mould_settings->adaptive_refinement)
+          if (mould_settings != nullptr && mould_settings->adaptive_refinement)
             throw std::invalid_argument(
               "MeltMouldCoupling: the implicit scheme needs a fixed mould "
-              "mesh (its trial solver mirrors the mould node by node)");
+              "mesh (its iterations go back to a snapshot of the mould's "
+              "temperatures, which holds no mesh)");
           if (!(settings.relaxation > 0. && settings.relaxation <= 1.) ||
               settings.max_iterations == 0 || !(settings.tolerance > 0.))
             throw std::invalid_argument(
@@ -148,28 +138,7 @@ namespace sphcast
           thermal->solver().restart_ledger(p);
         }
 
-      if (implicit)
-        {
-          trial_mould = std::make_unique<fem::MouldSolver<dim>>(*mould_settings,
-                                                                MPI_COMM_SELF);
-          // The support points, as set_temperature() will ask for them.
-          trial_mould->set_temperature([&](const std::array<double, dim> &x) {
-            if (node_index.emplace(x, node_points.size()).second)
-              node_points.push_back(x);
-            return 0.;
-          });
-          trial_mould->set_sample_points(samples);
-          if (trial_mould->interface_points().size() != points.size())
-            throw std::logic_error("MeltMouldCoupling: the trial mould "
-                                   "differs from the mould");
-          // The real mould is sampled at the wall particles and at the
-          // support points in one evaluation.
-          std::vector<std::array<double, dim>> all = samples;
-          all.insert(all.end(), node_points.begin(), node_points.end());
-          mould.set_sample_points(all);
-        }
-      else
-        mould.set_sample_points(samples);
+      mould.set_sample_points(samples);
 
       exchange_module =
         std::make_shared<MouldWallExchange<dim>>(thermal,
@@ -181,9 +150,9 @@ namespace sphcast
       sim.add_module(exchange_module);
 
       heat_by_point.assign(points.size(), 0.);
-      std::vector<double> T, k, T_nodes;
-      sample_mould(T, k, T_nodes);
-      send_mould_state(p, T, k);
+      send_mould_state(p,
+                       mould.sample_temperatures(),
+                       mould.sample_conductivities());
       energy.start(melt_energy(), mould.stored_energy());
     }
 
@@ -203,20 +172,6 @@ namespace sphcast
     {
       const sph::ThermalEnergyLedger &l = thermal->solver().ledger();
       return l.content - l.net_inflow + l.heat_to_walls;
-    }
-
-    template <int dim>
-    void
-    MeltMouldCoupling<dim>::sample_mould(std::vector<double> &T,
-                                         std::vector<double> &k,
-                                         std::vector<double> &T_nodes) const
-    {
-      T                   = mould.sample_temperatures();
-      k                   = mould.sample_conductivities();
-      const std::size_t n = wall_ids.size();
-      T_nodes.assign(T.begin() + n, T.end());
-      T.resize(n);
-      k.resize(n);
     }
 
     template <int dim>
@@ -264,8 +219,12 @@ namespace sphcast
     double
     MeltMouldCoupling<dim>::step()
     {
-      std::vector<double> T, k, T_nodes;
-      sample_mould(T, k, T_nodes);
+      // Profile: what the SPH steps and the FEM solve inside do not take
+      // is the coupling's own cost (sampling, state exchange, ledger,
+      // snapshots of the implicit scheme).
+      SectionTimer::Scope       timer("coupling_exchange");
+      const std::vector<double> T = mould.sample_temperatures();
+      const std::vector<double> k = mould.sample_conductivities();
       if (settings.scheme == CouplingScheme::explicit_staggered)
         return advance_with(T, k);
 
@@ -277,21 +236,33 @@ namespace sphcast
       // would diverge there; Aitken estimates the slope from two residuals.
       // The conductivities stay those of t^n (the lag is harmless: k(T)
       // varies slowly against the interface temperature's swing).
-      std::vector<double> T_seen = T, r_old, r(T.size());
-      double              omega  = settings.relaxation;
-      last_iteration_count       = 0;
-      bool converged             = false;
+      //
+      // Every iteration is the real coupling step from the snapshot of t^n:
+      // the melt may flow, be poured, leave through an outlet or freeze in
+      // it, and the mould's clock (time-dependent boundaries, die cycles)
+      // is the real one. The pass that meets the tolerance is kept as it
+      // is, so the step costs exactly its iterations.
+      StateArchive start;
+      save_snapshot(start);
+      std::vector<double> T_seen    = T, r_old, r(T.size());
+      double              omega     = settings.relaxation;
+      unsigned int        passes    = 0;
+      double              r_max     = 0.;
+      bool                converged = false;
+      double              dt        = 0.;
       for (unsigned int it = 0; it < settings.max_iterations; ++it)
         {
-          const std::vector<double> T_new = trial_pass(T_seen, k, T_nodes);
-          ++last_iteration_count;
-          double r_max = 0.;
+          if (it > 0)
+            load_snapshot(start);
+          dt = advance_with(T_seen, k);
+          ++passes;
+          const std::vector<double> T_new = mould.sample_temperatures();
+          r_max                           = 0.;
           for (std::size_t s = 0; s < r.size(); ++s)
             {
               r[s]  = T_new[s] - T_seen[s];
               r_max = std::max(r_max, std::abs(r[s]));
             }
-          last_fixed_point_residual = r_max;
           if (!std::isfinite(r_max))
             throw std::runtime_error("MeltMouldCoupling: implicit "
                                      "iterations diverged");
@@ -319,69 +290,77 @@ namespace sphcast
             T_seen[s] += omega * r[s];
           r_old = r;
         }
+      // The statistics after the last roll-back (which restores them).
       if (!converged)
-        ++unconverged_steps;
-      return advance_with(T_seen, k);
+        {
+          // The last relaxed iterate, as the best estimate there is.
+          load_snapshot(start);
+          dt = advance_with(T_seen, k);
+          ++unconverged_steps;
+        }
+      last_iteration_count      = passes;
+      last_fixed_point_residual = r_max;
+      total_iteration_count += passes;
+      max_iteration_count = std::max(max_iteration_count, passes);
+      return dt;
     }
 
     template <int dim>
-    std::vector<double>
-    MeltMouldCoupling<dim>::trial_pass(const std::vector<double> &T_seen,
-                                       const std::vector<double> &k_seen,
-                                       const std::vector<double> &T_nodes)
+    void
+    MeltMouldCoupling<dim>::save_snapshot(StateArchive &snapshot) const
     {
-      // A scene at rest: the particles stay where they are and in the same
-      // order, so the simulation's cell list serves the copies, and the
-      // step sizes follow from the same rule as Simulation's (the thermal
-      // limit and the scene's maximum step; nothing else limits a scene
-      // without flow).
-      sph::Particles<dim>     tp = sim.particles();
-      sph::ThermalSolver<dim> ts = thermal->solver();
-      // The exchange's per-particle arrays follow the particle order, which
-      // the copy shares; the real pass sets them again.
-      send_mould_state(tp, T_seen, k_seen);
-      exchange_module->reset_accumulated_heat();
+      sim.save_state(snapshot);
+      mould.save_state(snapshot);
+      save_state(snapshot);
+    }
 
-      const sph::CellList<dim> &cells = sim.cell_list();
-      const sph::SceneSettings &scene = sim.settings();
-      double                    t     = sim.time();
-      double                    Dt    = 0.;
-      unsigned long             n     = sim.n_steps();
-      for (unsigned int k = 0; k < settings.sph_steps_per_coupling_step; ++k)
-        {
-          double dt = scene.max_time_step > 0. ?
-                        scene.max_time_step :
-                        std::numeric_limits<double>::infinity();
-          dt        = std::min(dt, ts.time_step_limit(tp));
-          sph::StepContext<dim> ctx{tp,
-                                    cells,
-                                    scene,
-                                    sim.smoothing_length(),
-                                    2. * sim.smoothing_length(),
-                                    sim.particle_spacing(),
-                                    t,
-                                    dt,
-                                    n};
-          ts.compute_rates(tp, cells);
-          exchange_module->compute_rates(ctx);
-          ts.integrate(tp, dt);
-          exchange_module->integrate(ctx);
-          t += dt;
-          Dt += dt;
-          ++n;
-        }
+    template <int dim>
+    void
+    MeltMouldCoupling<dim>::load_snapshot(const StateArchive &snapshot)
+    {
+      sim.load_state(snapshot);
+      mould.load_state(snapshot);
+      load_state(snapshot);
+    }
 
-      const std::vector<double> q = collect_interface_heat(tp);
-      trial_mould->set_temperature([&](const std::array<double, dim> &x) {
-        const auto it = node_index.find(x);
-        if (it == node_index.end())
-          throw std::logic_error("MeltMouldCoupling: the trial mould asked "
-                                 "for an unknown support point");
-        return T_nodes[it->second];
-      });
-      trial_mould->set_interface_heat(q);
-      trial_mould->advance(Dt);
-      return trial_mould->sample_temperatures();
+    template <int dim>
+    void
+    MeltMouldCoupling<dim>::save_state(StateArchive &a) const
+    {
+      energy.save_state(a, "coupling/energy_ledger/");
+      a.put_reals("coupling/interface_heat_by_point", heat_by_point);
+      a.put_reals("coupling/totals",
+                  {total_interface_heat, last_rate, last_fixed_point_residual});
+      a.put_integers("coupling/implicit_counters",
+                     {last_iteration_count,
+                      unconverged_steps,
+                      static_cast<std::int64_t>(total_iteration_count),
+                      max_iteration_count});
+      a.put_integer("coupling/n_mould_wall_particles",
+                    static_cast<std::int64_t>(wall_ids.size()));
+    }
+
+    template <int dim>
+    void
+    MeltMouldCoupling<dim>::load_state(const StateArchive &a)
+    {
+      if (a.integer("coupling/n_mould_wall_particles") !=
+            static_cast<std::int64_t>(wall_ids.size()) ||
+          a.reals("coupling/interface_heat_by_point").size() !=
+            heat_by_point.size())
+        throw std::runtime_error("the saved coupling state is of another "
+                                 "mould or scene");
+      energy.load_state(a, "coupling/energy_ledger/");
+      heat_by_point             = a.reals("coupling/interface_heat_by_point");
+      const auto &totals        = a.reals("coupling/totals");
+      total_interface_heat      = totals.at(0);
+      last_rate                 = totals.at(1);
+      last_fixed_point_residual = totals.at(2);
+      const auto &counters      = a.integers("coupling/implicit_counters");
+      last_iteration_count      = static_cast<unsigned int>(counters.at(0));
+      unconverged_steps         = static_cast<unsigned int>(counters.at(1));
+      total_iteration_count     = static_cast<unsigned long>(counters.at(2));
+      max_iteration_count       = static_cast<unsigned int>(counters.at(3));
     }
 
     template <int dim>
@@ -391,7 +370,6 @@ namespace sphcast
     {
       const double t0                   = sim.time();
       const double mould_inflow_0       = mould.boundary_heat_inflow();
-      const double mould_energy_0       = mould.stored_energy();
       const sph::ThermalEnergyLedger l0 = thermal->solver().ledger();
       send_mould_state(sim.particles(), T_seen, k_seen);
       exchange_module->reset_accumulated_heat();
@@ -452,7 +430,10 @@ namespace sphcast
           heat_by_point[i] += q[i];
         }
       mould.set_interface_heat(q);
-      mould.advance(dt);
+      {
+        SectionTimer::Scope fem_timer("fem_solve");
+        mould.advance(dt);
+      }
 
       total_interface_heat += Q;
       last_rate = dt > 0 ? Q / dt : 0.;
@@ -460,8 +441,12 @@ namespace sphcast
       // surface, cooling channels) this step.
       const double outer_loss =
         -((mould.boundary_heat_inflow() - mould_inflow_0) - Q);
+      // The mould's change summed point by point over the step, for the
+      // same reason as the melt's: stored_energy() - E_before would round
+      // at the size of the whole content (~1e-16 of 6.5e5 J/m) against a
+      // first contact of a few mJ/m.
       energy.record(melt_change,
-                    mould.stored_energy() - mould_energy_0,
+                    mould.last_stored_energy_change(),
                     outer_loss + to_other_walls,
                     std::max({std::abs(Q),
                               std::abs(outer_loss),

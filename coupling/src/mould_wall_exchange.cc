@@ -1,8 +1,10 @@
 #include <cmath>
+#include <omp.h>
 #include <sphcast/coupling/mould_wall_exchange.h>
 #include <sphcast/sph/heat_conduction_cleary1999.h>
 #include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
 #include <sphcast/sph/kernel_wendland1995.h>
+#include <sphcast/sph/state_io.h>
 #include <sphcast/sph/time_table.h>
 #include <stdexcept>
 
@@ -136,18 +138,36 @@ namespace sphcast
         return thermal->solver().model(p, i).conductivity(s);
       };
 
-#pragma omp parallel for schedule(static) reduction(+ : total)
+      // Only the mould walls within reach of the melt exchange heat. The
+      // melt pass marks them, and the wall pass walks those instead of
+      // every wall of the mould: while a casting fills, the walls outnumber
+      // the melt (gravity plate at 0.2 s: 1008 walls, 336 melt) and walking
+      // all of them made this module 8 % of a step. The pairs and their
+      // summation order are those of a pass over every wall (a wall with no
+      // melt in reach has a rate of exactly 0), so the rates are bitwise the
+      // same.
+      std::vector<unsigned char> near_melt(n, 0);
+      // The simulation's thread count, and one thread for small scenes: a
+      // parallel region's fork and barrier cost more than the loop there,
+      // and on a loaded machine a barrier waits for a descheduled thread
+      // (perf of the gravity plate at 0.1 s: 87 % of the samples spinning
+      // in libgomp).
+      const int  n_threads = ctx.settings.n_threads > 0 ?
+                               static_cast<int>(ctx.settings.n_threads) :
+                               omp_get_max_threads();
+      const bool parallel  = n >= 8192 && n_threads > 1;
+#pragma omp parallel for num_threads(n_threads) if (parallel) schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         {
-          double q_i = 0.;
-          // Melt in the casting only: the inlet buffer (still in the ladle)
-          // exchanges no heat with the mould.
-          if (p.kind[i] == sph::ParticleKind::fluid ||
+                 double q_i = 0.;
+                 // Melt in the casting only: the inlet buffer (still in the ladle)
+                 // exchanges no heat with the mould.
+                 if (p.kind[i] == sph::ParticleKind::fluid ||
               p.kind[i] == sph::ParticleKind::frozen)
             {
-              const double k_i = melt_conductivity(i);
-              const double V_i = p.mass[i] / p.density[i];
-              ctx.cells.for_each_neighbour(
+                     const double k_i = melt_conductivity(i);
+                     const double V_i = p.mass[i] / p.density[i];
+                     ctx.cells.for_each_neighbour(
                 i,
                 p.position,
                 radius,
@@ -156,6 +176,8 @@ namespace sphcast
                     const double         r) {
                   if (!is_mould_wall(p, j) || r == 0.)
                     return;
+#pragma omp atomic write
+                  near_melt[j]     = 1;
                   const double d_n = std::abs(sph::dot(r_ij, normals[j]));
                   const double K =
                     sph::series_pair_conductance(k_i, k_wall[j], h_now, d_n);
@@ -170,7 +192,15 @@ namespace sphcast
                 });
               p.enthalpy_rate[i] += q_i / p.mass[i];
             }
-          else if (is_mould_wall(p, i))
+          rate[i] = q_i;
+        }
+
+#pragma omp parallel for num_threads(n_threads) if (parallel) \
+  schedule(static) reduction(+ : total)
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          double q_i = 0.;
+          if (near_melt[i] && is_mould_wall(p, i))
             {
               ctx.cells.for_each_neighbour(
                 i,
@@ -200,8 +230,8 @@ namespace sphcast
                                              eta2);
                 });
               total += q_i;
+              rate[i] = q_i;
             }
-          rate[i] = q_i;
         }
       last_rate = total;
     }
@@ -213,6 +243,30 @@ namespace sphcast
       const double dt = ctx.time_step;
       for (std::size_t i = 0; i < heat.size(); ++i)
         heat[i] += rate[i] * dt;
+    }
+
+    template <int dim>
+    void
+    MouldWallExchange<dim>::save_state(StateArchive      &archive,
+                                       const std::string &prefix) const
+    {
+      sph::state_io::put_vecs<dim>(archive, prefix + "normals", normals);
+      archive.put_reals(prefix + "wall_conductivity", k_wall);
+      archive.put_reals(prefix + "rate", rate);
+      archive.put_reals(prefix + "heat", heat);
+      archive.put_real(prefix + "last_rate", last_rate);
+    }
+
+    template <int dim>
+    void
+    MouldWallExchange<dim>::load_state(const StateArchive &archive,
+                                       const std::string  &prefix)
+    {
+      normals   = sph::state_io::get_vecs<dim>(archive, prefix + "normals");
+      k_wall    = archive.reals(prefix + "wall_conductivity");
+      rate      = archive.reals(prefix + "rate");
+      heat      = archive.reals(prefix + "heat");
+      last_rate = archive.real(prefix + "last_rate");
     }
 
     template class MouldWallExchange<2>;

@@ -268,6 +268,15 @@ namespace sphcast
     double
     PiecewiseLinear::integral(const double a, const double b) const
     {
+      // Both ends on one linear piece (or both beyond the same end of the
+      // table): the trapezoid is exact and keeps the digits of a short
+      // interval, which the difference of two primitives of the size of the
+      // whole integral from the table's start would lose.
+      const auto piece = [this](const double x) {
+        return std::upper_bound(xs.begin(), xs.end(), x) - xs.begin();
+      };
+      if (piece(a) == piece(b))
+        return 0.5 * (value(a) + value(b)) * (b - a);
       return primitive(b) - primitive(a);
     }
 
@@ -376,6 +385,19 @@ namespace sphcast
                           "1",
                           Integer(1, 3),
                           "Degree of the Lagrange elements.");
+        prm.declare_entry(
+          "Mass matrix",
+          "Lumped",
+          Selection("Lumped|Consistent"),
+          "Heat-capacity (mass) matrix. `Lumped`: nodal Gauss-Lobatto "
+          "quadrature (for degree 1 the cell vertices), a diagonal matrix with "
+          "positive entries, so that a sudden surface heat load cannot make "
+          "the temperature next to it undershoot on coarse cells; "
+          "`Consistent`: Gauss quadrature, the full matrix, which undershoots "
+          "there (tens of K on 2 mm cells) but is a little more accurate for "
+          "smooth transients. The same quadrature integrates the energy e(T) "
+          "of the theta scheme and the stored energy, so the energy ledger "
+          "closes to solver tolerance either way.");
         prm.declare_entry("Initial temperature",
                           "20",
                           Double(-273.15),
@@ -643,6 +665,9 @@ namespace sphcast
         if (!name.empty())
           s.cavity_boundaries.push_back(name);
       s.fe_degree           = prm.get_integer("Finite element degree");
+      s.mass_matrix         = prm.get("Mass matrix") == "Consistent" ?
+                                MassMatrix::consistent :
+                                MassMatrix::lumped;
       s.initial_temperature = prm.get_double("Initial temperature") + celsius;
       s.write_fields        = prm.get_bool("Write fields");
 

@@ -163,6 +163,30 @@ namespace sphcast
             const bool        rebuild_amg);
 
       /**
+       * The boundary terms of @p cell's boundary faces, for both time
+       * schemes: the heat through each face, `weight_new q(T_new) +
+       * weight_old q(T_old)` integrated against phi_i, into @p cell_rhs,
+       * and, when @p cell_matrix is given, `weight_new (-dq/dT)` against
+       * phi_i phi_j. Cavity faces with pending coupled heat take that heat
+       * times @p pending_scale instead. The theta scheme passes dt theta and
+       * dt (1 - theta) (joules), ARKODE 1 and 0 (watts). Returns the heat
+       * added (the sum of the added entries).
+       */
+      double
+      add_boundary_terms(
+        const typename DoFHandler<dim>::active_cell_iterator &cell,
+        const std::vector<BoundaryState>                     &state_new,
+        const VectorType                                     &T_new,
+        const double                                          weight_new,
+        const std::vector<BoundaryState>                     &state_old,
+        const VectorType                                     *T_old,
+        const double                                          weight_old,
+        const double                                          pending_scale,
+        FEFaceValues<dim>                                    &fe_face,
+        Vector<double>                                       &cell_rhs,
+        FullMatrix<double> *cell_matrix) const;
+
+      /**
        * Add the coupled heat pending on face @p f of @p cell, times
        * @p scale (1: joules for the theta scheme, 1/dt: watts for ARKODE),
        * to @p cell_rhs as `Q_p phi_i(x_p)`, which sums to Q_p over i.
@@ -183,8 +207,19 @@ namespace sphcast
       void
       refine();
 
+      /// The integral of rho e(T) at the mass quadrature [J].
       double
       stored_energy(const VectorType &T) const;
+
+      /**
+       * The integral of rho (e(T_new) - e(T_old)) at the mass quadrature
+       * [J], each point's change integrated directly over its own short
+       * interval: a sum of small terms, without the cancellation of
+       * stored_energy(T_new) - stored_energy(T_old).
+       */
+      double
+      stored_energy_change(const VectorType &T_new,
+                           const VectorType &T_old) const;
 
       MPI_Comm                                  comm;
       MouldSettings                             settings;
@@ -193,8 +228,12 @@ namespace sphcast
       DoFHandler<dim>                           dof_handler;
       MappingQ1<dim>                            mapping;
       QGauss<dim>                               cell_quadrature;
-      QGauss<dim - 1>                           face_quadrature;
-      MouldMeshNames                            mesh_names;
+      /// Quadrature of the capacity term, e(T) and the stored energy:
+      /// Gauss-Lobatto at the support points of FE_Q (lumped) or the cell
+      /// quadrature (consistent).
+      Quadrature<dim> mass_quadrature;
+      QGauss<dim - 1> face_quadrature;
+      MouldMeshNames  mesh_names;
 
       /// Material id -> index into settings.materials.
       std::vector<int> material_of_id;
@@ -225,10 +264,12 @@ namespace sphcast
       VectorType ghosted;  // relevant
       VectorType old_ghosted;
 
-      double        t              = 0.;
-      double        inflow         = 0.;
-      double        source_total   = 0.;
-      double        remap_energy   = 0.;
+      double t            = 0.;
+      double inflow       = 0.;
+      double source_total = 0.;
+      double remap_energy = 0.;
+      /// Stored-energy change of the last step, directly summed [J].
+      double        step_energy    = 0.;
       unsigned int  last_cg        = 0;
       unsigned int  last_nonlinear = 0;
       unsigned long n_steps        = 0;
@@ -273,6 +314,9 @@ namespace sphcast
       // ARKODE
       std::unique_ptr<SUNDIALS::ARKode<VectorType>> arkode;
       MatrixType mass_matrix, stiffness_matrix;
+      /// Lumped mass: the diagonal of mass_matrix and its inverse (for
+      /// mass_times_vector and solve_mass).
+      VectorType mass_diagonal, inverse_mass_diagonal;
       double     arkode_dt        = 0.;
       bool       arkode_started   = false;
       bool       heat_was_pending = false;
@@ -297,6 +341,13 @@ namespace sphcast
       , fe(s.fe_degree)
       , dof_handler(tria)
       , cell_quadrature(s.fe_degree + 1)
+      // FE_Q's support points are the Gauss-Lobatto points, so the
+      // (p+1)-point Gauss-Lobatto rule is nodal: phi_i(x_q) = delta_iq, and
+      // the capacity matrix comes out diagonal with the rule's weights,
+      // all positive (degree 2: Simpson's 1/6, 4/6, 1/6 per direction).
+      , mass_quadrature(s.mass_matrix == MassMatrix::lumped ?
+                          Quadrature<dim>(QGaussLobatto<dim>(s.fe_degree + 1)) :
+                          Quadrature<dim>(QGauss<dim>(s.fe_degree + 1)))
       , face_quadrature(s.fe_degree + 1)
     {
       AssertThrow(s.dim == dim,
@@ -508,6 +559,8 @@ namespace sphcast
         {
           mass_matrix.reinit(owned, owned, dsp, comm);
           stiffness_matrix.reinit(owned, owned, dsp, comm);
+          mass_diagonal.reinit(owned, comm);
+          inverse_mass_diagonal.reinit(owned, comm);
         }
       matrix_valid = false;
       amg.reset();
@@ -835,6 +888,10 @@ namespace sphcast
                                 update_JxW_values |
                                 (source ? update_quadrature_points :
                                                                  update_default));
+      FEValues<dim>                        fe_mass(mapping,
+                            fe,
+                            mass_quadrature,
+                            update_values | update_JxW_values);
       FEFaceValues<dim>                    fe_face(mapping,
                                 fe,
                                 face_quadrature,
@@ -844,11 +901,10 @@ namespace sphcast
       Vector<double>                       cell_rhs(n);
       std::vector<types::global_dof_index> dofs(n);
       std::vector<double>                  Tq(cell_quadrature.size()),
-        Toq(cell_quadrature.size());
+        Toq(cell_quadrature.size()), Tm(mass_quadrature.size()),
+        Tom(mass_quadrature.size());
       std::vector<Tensor<1, dim>> gTq(cell_quadrature.size()),
         gToq(cell_quadrature.size());
-      std::vector<double> Tf(face_quadrature.size()),
-        Tof(face_quadrature.size());
 
       // boundary states at both ends of the step, per condition
       std::vector<BoundaryState> state_new(conditions.size()),
@@ -864,22 +920,23 @@ namespace sphcast
         if (cell->is_locally_owned())
           {
             fe_values.reinit(cell);
+            fe_mass.reinit(cell);
             cell_rhs = 0.;
             if (A)
               cell_matrix = 0.;
             const MouldMaterial &m =
               settings.materials[material_of_id[cell->material_id()]].second;
             const double rho = m.density;
+
+            // conduction and sources at the Gauss points
             fe_values.get_function_values(T, Tq);
             fe_values.get_function_values(T_old, Toq);
             fe_values.get_function_gradients(T, gTq);
             fe_values.get_function_gradients(T_old, gToq);
             for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
               {
-                const double JxW = fe_values.JxW(q);
-                const double de =
-                  rho * (m.specific_energy(Tq[q]) - m.specific_energy(Toq[q]));
-                const double         k = m.conductivity.value(Tq[q]);
+                const double         JxW = fe_values.JxW(q);
+                const double         k   = m.conductivity.value(Tq[q]);
                 const Tensor<1, dim> flux =
                   dt * (theta * k * gTq[q] +
                         (1. - theta) * m.conductivity.value(Toq[q]) * gToq[q]);
@@ -891,60 +948,52 @@ namespace sphcast
                                 (1. - theta) * source(x, t));
                     source_heat += src * JxW;
                   }
-                const double cap = rho * m.specific_heat.value(Tq[q]);
                 for (unsigned int i = 0; i < n; ++i)
                   {
-                    const double phi_i = fe_values.shape_value(i, q);
-                    const auto  &g_i   = fe_values.shape_grad(i, q);
-                    cell_rhs(i) -= ((de - src) * phi_i + flux * g_i) * JxW;
+                    const auto &g_i = fe_values.shape_grad(i, q);
+                    cell_rhs(i) +=
+                      (src * fe_values.shape_value(i, q) - flux * g_i) * JxW;
                     if (A)
                       for (unsigned int j = 0; j < n; ++j)
                         cell_matrix(i, j) +=
-                          (cap * phi_i * fe_values.shape_value(j, q) +
-                           dt * theta * k *
-                             (g_i * fe_values.shape_grad(j, q))) *
+                          dt * theta * k * (g_i * fe_values.shape_grad(j, q)) *
                           JxW;
                   }
               }
 
-            for (const unsigned int f : cell->face_indices())
+            // The energy change at the mass quadrature, the same points that
+            // stored_energy() sums: the residual's rows then add up to the
+            // change of the reported stored energy exactly, and lumped (nodal)
+            // points make the capacity matrix diagonal.
+            fe_mass.get_function_values(T, Tm);
+            fe_mass.get_function_values(T_old, Tom);
+            for (unsigned int q = 0; q < mass_quadrature.size(); ++q)
               {
-                if (!cell->face(f)->at_boundary())
-                  continue;
-                const unsigned int id = cell->face(f)->boundary_id();
-                if (heat_pending && is_cavity[id])
+                const double JxW = fe_mass.JxW(q);
+                const double de = rho * m.specific_energy_change(Tom[q], Tm[q]);
+                const double cap = rho * m.specific_heat.value(Tm[q]);
+                for (unsigned int i = 0; i < n; ++i)
                   {
-                    boundary_heat +=
-                      add_pending_heat(cell, f, fe_face, 1., cell_rhs);
-                    continue;
-                  }
-                const int c = condition_of_boundary[id];
-                if (c < 0 || conditions[c].type == BoundaryType::temperature ||
-                    conditions[c].type == BoundaryType::adiabatic)
-                  continue;
-                fe_face.reinit(cell, f);
-                fe_face.get_function_values(T, Tf);
-                fe_face.get_function_values(T_old, Tof);
-                for (unsigned int q = 0; q < face_quadrature.size(); ++q)
-                  {
-                    const double JxW = fe_face.JxW(q);
-                    const double heat =
-                      dt * (theta * state_new[c].heat_flux(Tf[q]) +
-                            (1. - theta) * state_old[c].heat_flux(Tof[q]));
-                    boundary_heat += heat * JxW;
-                    const double dq =
-                      dt * theta * state_new[c].heat_flux_derivative(Tf[q]);
-                    for (unsigned int i = 0; i < n; ++i)
-                      {
-                        const double phi_i = fe_face.shape_value(i, q);
-                        cell_rhs(i) += heat * phi_i * JxW;
-                        if (A)
-                          for (unsigned int j = 0; j < n; ++j)
-                            cell_matrix(i, j) +=
-                              dq * phi_i * fe_face.shape_value(j, q) * JxW;
-                      }
+                    const double phi_i = fe_mass.shape_value(i, q);
+                    cell_rhs(i) -= de * phi_i * JxW;
+                    if (A)
+                      for (unsigned int j = 0; j < n; ++j)
+                        cell_matrix(i, j) +=
+                          cap * phi_i * fe_mass.shape_value(j, q) * JxW;
                   }
               }
+
+            boundary_heat += add_boundary_terms(cell,
+                                                state_new,
+                                                T,
+                                                dt * theta,
+                                                state_old,
+                                                &T_old,
+                                                dt * (1. - theta),
+                                                1.,
+                                                fe_face,
+                                                cell_rhs,
+                                                A ? &cell_matrix : nullptr);
 
             cell->get_dof_indices(dofs);
             if (A)
@@ -964,6 +1013,70 @@ namespace sphcast
 
     template <int dim>
     double
+    MouldSolver<dim>::Impl::add_boundary_terms(
+      const typename DoFHandler<dim>::active_cell_iterator &cell,
+      const std::vector<BoundaryState>                     &state_new,
+      const VectorType                                     &T_new,
+      const double                                          weight_new,
+      const std::vector<BoundaryState>                     &state_old,
+      const VectorType                                     *T_old,
+      const double                                          weight_old,
+      const double                                          pending_scale,
+      FEFaceValues<dim>                                    &fe_face,
+      Vector<double>                                       &cell_rhs,
+      FullMatrix<double>                                   *cell_matrix) const
+    {
+      const unsigned int  n     = cell_rhs.size();
+      const bool          older = T_old != nullptr && weight_old != 0.;
+      std::vector<double> Tf(face_quadrature.size()),
+        Tof(face_quadrature.size());
+      double total = 0.;
+      for (const unsigned int f : cell->face_indices())
+        {
+          if (!cell->face(f)->at_boundary())
+            continue;
+          const unsigned int id = cell->face(f)->boundary_id();
+          if (heat_pending && is_cavity[id])
+            {
+              total +=
+                add_pending_heat(cell, f, fe_face, pending_scale, cell_rhs);
+              continue;
+            }
+          const int c = condition_of_boundary[id];
+          if (c < 0 || conditions[c].type == BoundaryType::temperature ||
+              conditions[c].type == BoundaryType::adiabatic)
+            continue;
+          fe_face.reinit(cell, f);
+          fe_face.get_function_values(T_new, Tf);
+          if (older)
+            fe_face.get_function_values(*T_old, Tof);
+          for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+            {
+              const double JxW  = fe_face.JxW(q);
+              double       heat = weight_new * state_new[c].heat_flux(Tf[q]);
+              if (older)
+                heat += weight_old * state_old[c].heat_flux(Tof[q]);
+              total += heat * JxW;
+              const double dq =
+                weight_new * state_new[c].heat_flux_derivative(Tf[q]);
+              for (unsigned int i = 0; i < n; ++i)
+                {
+                  const double phi_i = fe_face.shape_value(i, q);
+                  cell_rhs(i) += heat * phi_i * JxW;
+                  if (cell_matrix)
+                    for (unsigned int j = 0; j < n; ++j)
+                      (*cell_matrix)(i, j) +=
+                        dq * phi_i * fe_face.shape_value(j, q) * JxW;
+                }
+            }
+        }
+      return total;
+    }
+
+
+
+    template <int dim>
+    double
     MouldSolver<dim>::Impl::add_pending_heat(
       const typename DoFHandler<dim>::active_cell_iterator &cell,
       const unsigned int                                    f,
@@ -972,10 +1085,8 @@ namespace sphcast
       Vector<double>                                       &cell_rhs) const
     {
       fe_face.reinit(cell, f);
-      const unsigned int first =
-        if_first.at(cell->active_cell_index() *
-                      GeometryInfo<dim>::faces_per_cell +
-                    f);
+      const unsigned int first = if_first.at(
+        cell->active_cell_index() * GeometryInfo<dim>::faces_per_cell + f);
       double total = 0.;
       for (unsigned int q = 0; q < fe_face.n_quadrature_points; ++q)
         {
@@ -1025,9 +1136,9 @@ namespace sphcast
     {
       FEValues<dim>       fe_values(mapping,
                               fe,
-                              cell_quadrature,
+                              mass_quadrature,
                               update_values | update_JxW_values);
-      std::vector<double> Tq(cell_quadrature.size());
+      std::vector<double> Tq(mass_quadrature.size());
       double              energy = 0.;
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
@@ -1036,10 +1147,39 @@ namespace sphcast
             fe_values.get_function_values(T, Tq);
             const MouldMaterial &m =
               settings.materials[material_of_id[cell->material_id()]].second;
-            for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+            for (unsigned int q = 0; q < mass_quadrature.size(); ++q)
               energy += m.density * m.specific_energy(Tq[q]) * fe_values.JxW(q);
           }
       return Utilities::MPI::sum(energy, comm);
+    }
+
+
+
+    template <int dim>
+    double
+    MouldSolver<dim>::Impl::stored_energy_change(const VectorType &T_new,
+                                                 const VectorType &T_old) const
+    {
+      FEValues<dim>       fe_values(mapping,
+                              fe,
+                              mass_quadrature,
+                              update_values | update_JxW_values);
+      std::vector<double> Tn(mass_quadrature.size()),
+        To(mass_quadrature.size());
+      double change = 0.;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            fe_values.reinit(cell);
+            fe_values.get_function_values(T_new, Tn);
+            fe_values.get_function_values(T_old, To);
+            const MouldMaterial &m =
+              settings.materials[material_of_id[cell->material_id()]].second;
+            for (unsigned int q = 0; q < mass_quadrature.size(); ++q)
+              change += m.density * m.specific_energy_change(To[q], Tn[q]) *
+                        fe_values.JxW(q);
+          }
+      return Utilities::MPI::sum(change, comm);
     }
 
 
@@ -1107,6 +1247,7 @@ namespace sphcast
       reaction = Utilities::MPI::sum(reaction, comm);
       inflow += heat.first + reaction;
       source_total += heat.second;
+      step_energy = stored_energy_change(ghosted, old_ghosted);
     }
 
 
@@ -1134,6 +1275,10 @@ namespace sphcast
                                 update_JxW_values |
                                 (source ? update_quadrature_points :
                                                                  update_default));
+      FEValues<dim>                        fe_mass(mapping,
+                            fe,
+                            mass_quadrature,
+                            update_values | update_JxW_values);
       FEFaceValues<dim>                    fe_face(mapping,
                                 fe,
                                 face_quadrature,
@@ -1143,7 +1288,7 @@ namespace sphcast
       Vector<double>                       cell_f(n);
       std::vector<types::global_dof_index> dofs(n);
       std::vector<double>                  Tq(cell_quadrature.size()),
-        Tf(face_quadrature.size());
+        Tm(mass_quadrature.size());
       std::vector<Tensor<1, dim>> gTq(cell_quadrature.size());
       std::vector<BoundaryState>  state(conditions.size());
       for (unsigned int c = 0; c < conditions.size(); ++c)
@@ -1164,7 +1309,6 @@ namespace sphcast
               {
                 const double JxW = fe_values.JxW(q);
                 const double k   = m.conductivity.value(Tq[q]);
-                const double cap = m.density * m.specific_heat.value(Tq[q]);
                 const double src =
                   source ? source(fe_values.quadrature_point(q), time) : 0.;
                 for (unsigned int i = 0; i < n; ++i)
@@ -1172,51 +1316,38 @@ namespace sphcast
                     const double phi_i = fe_values.shape_value(i, q);
                     const auto  &g_i   = fe_values.shape_grad(i, q);
                     cell_f(i) += (src * phi_i - k * (gTq[q] * g_i)) * JxW;
-                    for (unsigned int j = 0; j < n; ++j)
-                      {
-                        if (M)
-                          cell_M(i, j) +=
-                            cap * phi_i * fe_values.shape_value(j, q) * JxW;
-                        if (K)
-                          cell_K(i, j) +=
-                            k * (g_i * fe_values.shape_grad(j, q)) * JxW;
-                      }
+                    if (K)
+                      for (unsigned int j = 0; j < n; ++j)
+                        cell_K(i, j) +=
+                          k * (g_i * fe_values.shape_grad(j, q)) * JxW;
                   }
               }
-            for (const unsigned int fc : cell->face_indices())
+            // capacity at the mass quadrature, as in the theta scheme
+            if (M)
               {
-                if (!cell->face(fc)->at_boundary())
-                  continue;
-                const unsigned int id = cell->face(fc)->boundary_id();
-                if (heat_pending && is_cavity[id])
+                fe_mass.reinit(cell);
+                fe_mass.get_function_values(*T, Tm);
+                for (unsigned int q = 0; q < mass_quadrature.size(); ++q)
                   {
-                    boundary_rate += add_pending_heat(
-                      cell, fc, fe_face, 1. / arkode_dt, cell_f);
-                    continue;
-                  }
-                const int c = condition_of_boundary[id];
-                if (c < 0 || conditions[c].type == BoundaryType::temperature ||
-                    conditions[c].type == BoundaryType::adiabatic)
-                  continue;
-                fe_face.reinit(cell, fc);
-                fe_face.get_function_values(*T, Tf);
-                for (unsigned int q = 0; q < face_quadrature.size(); ++q)
-                  {
-                    const double JxW = fe_face.JxW(q);
-                    const double qf  = state[c].heat_flux(Tf[q]);
-                    const double dq  = state[c].heat_flux_derivative(Tf[q]);
-                    boundary_rate += qf * JxW;
+                    const double cap = m.density * m.specific_heat.value(Tm[q]);
                     for (unsigned int i = 0; i < n; ++i)
-                      {
-                        const double phi_i = fe_face.shape_value(i, q);
-                        cell_f(i) += qf * phi_i * JxW;
-                        if (K)
-                          for (unsigned int j = 0; j < n; ++j)
-                            cell_K(i, j) +=
-                              dq * phi_i * fe_face.shape_value(j, q) * JxW;
-                      }
+                      for (unsigned int j = 0; j < n; ++j)
+                        cell_M(i, j) += cap * fe_mass.shape_value(i, q) *
+                                        fe_mass.shape_value(j, q) *
+                                        fe_mass.JxW(q);
                   }
               }
+            boundary_rate += add_boundary_terms(cell,
+                                                state,
+                                                *T,
+                                                1.,
+                                                state,
+                                                nullptr,
+                                                0.,
+                                                1. / arkode_dt,
+                                                fe_face,
+                                                cell_f,
+                                                K ? &cell_K : nullptr);
             cell->get_dof_indices(dofs);
             if (f)
               homogeneous.distribute_local_to_global(cell_f, dofs, *f);
@@ -1273,22 +1404,67 @@ namespace sphcast
         assemble_ode(&g, time, &f, nullptr, nullptr);
         return 0;
       };
-      arkode->mass_times_setup = [this](const double) {
+      const bool lumped        = settings.mass_matrix == MassMatrix::lumped;
+      arkode->mass_times_setup = [this, lumped](const double) {
         // c_p frozen at the temperature at the start of the call
         assemble_ode(&ghosted, t, nullptr, &mass_matrix, nullptr);
+        if (lumped)
+          {
+            // The nodal capacities are diagonal per cell, but hanging-node
+            // condensation C^T D C couples a hanging node's parents. Its row
+            // sums C^T D 1 (the constraint weights sum to one) keep the
+            // matrix diagonal and the stored energy sum_i d_i e(T_i) that the
+            // lumped stored_energy() reports; constrained rows keep their
+            // positive placeholder (their right-hand side is zero).
+            VectorType ones(owned, comm);
+            ones = 1.;
+            mass_matrix.vmult(mass_diagonal, ones);
+            mass_matrix           = 0.;
+            inverse_mass_diagonal = mass_diagonal;
+            bool positive         = true;
+            for (const auto i : owned)
+              {
+                const double d = mass_diagonal[i];
+                positive       = positive && d > 0.;
+                mass_matrix.set(i, i, d);
+                inverse_mass_diagonal[i] = d > 0. ? 1. / d : 0.;
+              }
+            mass_matrix.compress(VectorOperation::insert);
+            inverse_mass_diagonal.compress(VectorOperation::insert);
+            if (Utilities::MPI::logical_or(!positive, comm))
+              {
+                // (an exception must not cross SUNDIALS' C frames)
+                arkode_error = "the lumped mass matrix has a non-positive "
+                               "capacity at a degree of freedom";
+                return -1;
+              }
+          }
         return 0;
       };
       arkode->mass_times_vector =
-        [this](const double, const VectorType &v, VectorType &Mv) {
-          mass_matrix.vmult(Mv, v);
+        [this, lumped](const double, const VectorType &v, VectorType &Mv) {
+          if (lumped)
+            {
+              Mv = v;
+              Mv.scale(mass_diagonal);
+            }
+          else
+            mass_matrix.vmult(Mv, v);
           return 0;
         };
       arkode->solve_mass =
-        [this](SUNDIALS::SundialsOperator<VectorType> &,
-               SUNDIALS::SundialsPreconditioner<VectorType> &,
-               VectorType       &x,
-               const VectorType &b,
-               double) {
+        [this, lumped](SUNDIALS::SundialsOperator<VectorType> &,
+                       SUNDIALS::SundialsPreconditioner<VectorType> &,
+                       VectorType       &x,
+                       const VectorType &b,
+                       double) {
+          if (lumped)
+            {
+              // a diagonal mass: the solve is a division
+              x = b;
+              x.scale(inverse_mass_diagonal);
+              return 0;
+            }
           // SUNDIALS' tolerance is a weighted norm of a residual in units
           // other than b's; CG to the solver's own relative tolerance is
           // both safe and cheap here.
@@ -1412,8 +1588,8 @@ namespace sphcast
       // the estimate better and the integration slower.)
       // With prescribed temperatures the heat comes from the balance below,
       // so the mid-point is not needed.
-      const unsigned int n_sub   = has_dirichlet ? 1 : 2;
-      const double       e_start = stored_energy(ghosted);
+      const unsigned int n_sub = has_dirichlet ? 1 : 2;
+      old_ghosted              = ghosted;
       double heat = assemble_ode(&ghosted, t, nullptr, nullptr, nullptr);
       if (restart)
         build_arkode();
@@ -1447,11 +1623,12 @@ namespace sphcast
       long int steps_after = 0;
       ARKStepGetNumSteps(arkode->get_arkode_memory(), &steps_after);
       last_nonlinear = steps_after - steps_before;
+      step_energy    = stored_energy_change(ghosted, old_ghosted);
       if (has_dirichlet)
         {
           // Prescribed temperatures: the ARKODE state carries no reaction,
           // so their heat is what the balance needs (stated in the docs).
-          heat = stored_energy(ghosted) - e_start;
+          heat = step_energy;
         }
       inflow += heat;
     }
@@ -1568,6 +1745,15 @@ namespace sphcast
     MouldSolver<dim>::stored_energy() const
     {
       return impl->stored_energy(impl->ghosted);
+    }
+
+
+
+    template <int dim>
+    double
+    MouldSolver<dim>::last_stored_energy_change() const
+    {
+      return impl->step_energy;
     }
 
 
@@ -1893,6 +2079,112 @@ namespace sphcast
           }
       return std::sqrt(Utilities::MPI::sum(e2, s.comm));
     }
+
+    // ------------------------------------------------------------------
+    // checkpoint and restart
+
+    template <int dim>
+    void
+    MouldSolver<dim>::save_state(StateArchive &archive) const
+    {
+      const Impl &s = *impl;
+      AssertThrow(!s.settings.adaptive_refinement,
+                  ExcMessage("MouldSolver::save_state needs a fixed mesh; "
+                             "adaptive refinement changes it and the "
+                             "archive holds no mesh"));
+      // Owned values with their global indices, gathered: the archive is
+      // the same on every rank and independent of how the run was split.
+      std::vector<types::global_dof_index> index;
+      std::vector<double>                  value;
+      for (const auto i : s.owned)
+        {
+          index.push_back(i);
+          value.push_back(s.solution[i]);
+        }
+      const auto          all_index = Utilities::MPI::all_gather(s.comm, index);
+      const auto          all_value = Utilities::MPI::all_gather(s.comm, value);
+      std::vector<double> T(s.dof_handler.n_dofs(), 0.);
+      for (std::size_t r = 0; r < all_index.size(); ++r)
+        for (std::size_t k = 0; k < all_index[r].size(); ++k)
+          T[all_index[r][k]] = all_value[r][k];
+      archive.put_reals("fem/temperature", std::move(T));
+      archive.put_integers(
+        "fem/layout",
+        {static_cast<std::int64_t>(s.dof_handler.n_dofs()),
+         static_cast<std::int64_t>(s.tria.n_global_active_cells()),
+         static_cast<std::int64_t>(Utilities::MPI::n_mpi_processes(s.comm)),
+         static_cast<std::int64_t>(s.settings.fe_degree)});
+      archive.put_real("fem/time", s.t);
+      archive.put_integer("fem/steps", static_cast<std::int64_t>(s.n_steps));
+      // Die cycling is a function of the clock (phase = t mod period); kept
+      // for the reader of the file.
+      const bool cycling =
+        s.settings.n_cycles > 0 && !s.settings.cycle_phases.empty();
+      archive.put_real("fem/cycle_phase_time",
+                       cycling ? std::fmod(std::max(s.t, 0.),
+                                           s.settings.cycle_period()) :
+                                 0.);
+      archive.put_reals("fem/heat_totals",
+                        {s.inflow, s.source_total, s.remap_energy});
+      archive.put_integers("fem/last_iterations",
+                           {s.last_cg, s.last_nonlinear});
+      archive.put_reals("fem/pending_heat", s.pending_heat);
+      archive.put_integer("fem/heat_pending", s.heat_pending ? 1 : 0);
+    }
+
+
+
+    template <int dim>
+    void
+    MouldSolver<dim>::load_state(const StateArchive &archive)
+    {
+      Impl &s = *impl;
+      AssertThrow(!s.settings.adaptive_refinement,
+                  ExcMessage("MouldSolver::load_state needs a fixed mesh"));
+      const auto &layout = archive.integers("fem/layout");
+      if (layout.size() != 4 ||
+          layout[0] != static_cast<std::int64_t>(s.dof_handler.n_dofs()) ||
+          layout[1] !=
+            static_cast<std::int64_t>(s.tria.n_global_active_cells()) ||
+          layout[3] != static_cast<std::int64_t>(s.settings.fe_degree))
+        throw std::runtime_error("the saved mould state is of another mesh");
+      // The global numbering of a distributed mesh depends on the
+      // partition.
+      if (layout[2] !=
+          static_cast<std::int64_t>(Utilities::MPI::n_mpi_processes(s.comm)))
+        throw std::runtime_error("the saved mould state was written by " +
+                                 std::to_string(layout[2]) +
+                                 " MPI ranks; restart it on as many");
+      const std::vector<double> &T = archive.reals("fem/temperature");
+      if (T.size() != s.dof_handler.n_dofs())
+        throw std::runtime_error(
+          "the saved mould temperature has " + std::to_string(T.size()) +
+          " values for " + std::to_string(s.dof_handler.n_dofs()) + " DoFs");
+      for (const auto i : s.owned)
+        s.solution[i] = T[i];
+      s.solution.compress(VectorOperation::insert);
+      s.ghosted = s.solution;
+      s.t       = archive.real("fem/time");
+      s.n_steps = static_cast<unsigned long>(archive.integer("fem/steps"));
+      const auto &totals = archive.reals("fem/heat_totals");
+      s.inflow           = totals.at(0);
+      s.source_total     = totals.at(1);
+      s.remap_energy     = totals.at(2);
+      const auto &its    = archive.integers("fem/last_iterations");
+      s.last_cg          = static_cast<unsigned int>(its.at(0));
+      s.last_nonlinear   = static_cast<unsigned int>(its.at(1));
+      s.pending_heat     = archive.reals("fem/pending_heat");
+      s.heat_pending     = archive.integer("fem/heat_pending") != 0;
+      // The cached matrix and preconditioner are rebuilt from the restored
+      // data: the same bits as the saving run's, without trusting a cache
+      // that another state left.
+      s.matrix_valid     = false;
+      s.arkode_started   = false;
+      s.heat_was_pending = false;
+      s.arkode.reset();
+    }
+
+
 
     template class MouldSolver<2>;
     template class MouldSolver<3>;

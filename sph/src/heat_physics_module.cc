@@ -135,6 +135,30 @@ namespace sphcast
 
 
 
+    template <int dim>
+    void
+    HeatPhysicsModule<dim>::save_state(StateArchive      &archive,
+                                       const std::string &prefix) const
+    {
+      thermal->save_state(archive, prefix + "thermal_solver/");
+      // As the saving run held it (an outlet books the removed particles'
+      // energy from this cache), rather than recomputed.
+      archive.put_reals(prefix + "energy_by_index", energy_by_index);
+    }
+
+
+
+    template <int dim>
+    void
+    HeatPhysicsModule<dim>::load_state(const StateArchive &archive,
+                                       const std::string  &prefix)
+    {
+      thermal->load_state(archive, prefix + "thermal_solver/");
+      energy_by_index = archive.reals(prefix + "energy_by_index");
+    }
+
+
+
     template class HeatPhysicsModule<2>;
     template class HeatPhysicsModule<3>;
   } // namespace sph

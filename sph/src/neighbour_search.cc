@@ -24,8 +24,9 @@ namespace sphcast
     }
 
     template <int dim>
-    void
-    CellList<dim>::build(const std::vector<Vec<dim>> &x, const double cell_size)
+    std::size_t
+    CellList<dim>::make_grid(const std::vector<Vec<dim>> &x,
+                             const double                 cell_size)
     {
       if (!(cell_size > 0.))
         throw std::invalid_argument("CellList::build: cell size must be > 0");
@@ -72,34 +73,34 @@ namespace sphcast
           inv_edge[d] = 1. / edge[d];
           total *= static_cast<std::size_t>(n[d]);
         }
-      if (total > std::numeric_limits<std::uint32_t>::max() / 2)
+      if (total > std::numeric_limits<std::uint32_t>::max() / 4)
         throw std::length_error(
-          "CellList::build: the grid needs more than 2^31 cells; the points "
+          "CellList::build: the grid needs more than 2^30 cells; the points "
           "are spread far wider than the cell size");
+      return total;
+    }
 
-      cell_start.assign(total + 1, 0);
-      cell_of_point.resize(n_points);
-      for (std::size_t i = 0; i < n_points; ++i)
-        {
-          std::size_t c = 0;
-          for (int d = dim - 1; d >= 0; --d)
-            {
-              int cd = cell_coordinate(x[i], d);
-              cd     = std::clamp(cd, 0, n[d] - 1); // round-off at the edge
-              c      = c * n[d] + cd;
-            }
-          cell_of_point[i] = static_cast<std::uint32_t>(c);
-          ++cell_start[c + 1];
-        }
-      for (std::size_t c = 0; c < total; ++c)
+    template <int dim>
+    void
+    CellList<dim>::finish_sort()
+    {
+      const std::size_t n_keys = cell_start.size() - 1;
+      for (std::size_t c = 0; c < n_keys; ++c)
         cell_start[c + 1] += cell_start[c];
-      sorted.resize(n_points);
+      sorted.resize(cell_of_point.size());
       // Stable scatter: a running cursor per cell, kept in a copy of the
       // start offsets so that cell_start stays valid.
       std::vector<std::uint32_t> &cursor = scratch;
       cursor.assign(cell_start.begin(), cell_start.end() - 1);
-      for (std::size_t i = 0; i < n_points; ++i)
+      for (std::size_t i = 0; i < cell_of_point.size(); ++i)
         sorted[cursor[cell_of_point[i]]++] = static_cast<std::uint32_t>(i);
+    }
+
+    template <int dim>
+    void
+    CellList<dim>::build(const std::vector<Vec<dim>> &x, const double cell_size)
+    {
+      build(x, cell_size, 1, [](const std::size_t) { return 0u; });
     }
 
     template class CellList<1>;

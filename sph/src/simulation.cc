@@ -4,6 +4,7 @@
 #include <numeric>
 #include <omp.h>
 #include <sphcast/common/input_error.h>
+#include <sphcast/common/section_timer.h>
 #include <sphcast/sph/density_diffusion_fourtakas2019.h>
 #include <sphcast/sph/density_diffusion_molteni2009.h>
 #include <sphcast/sph/equation_of_state_tait.h>
@@ -11,6 +12,7 @@
 #include <sphcast/sph/kernel_wendland1995.h>
 #include <sphcast/sph/scene_geometry.h>
 #include <sphcast/sph/simulation.h>
+#include <sphcast/sph/state_io.h>
 #include <sphcast/sph/time_table.h>
 #include <sphcast/sph/viscosity_cleary1998.h>
 #include <sphcast/sph/viscosity_morris1997.h>
@@ -20,6 +22,14 @@ namespace sphcast
 {
   namespace sph
   {
+// The pair lambdas are the hot loop; GCC otherwise keeps the larger ones
+// out of line (a call per pair).
+#if defined(__GNUC__)
+#  define SPHCAST_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#  define SPHCAST_ALWAYS_INLINE
+#endif
+
     namespace
     {
       constexpr double nan = std::numeric_limits<double>::quiet_NaN();
@@ -120,6 +130,23 @@ namespace sphcast
       std::size_t         interactions = 0;
       std::vector<double> arrival;
       std::size_t         fill_capacity = 0;
+      // The fill region's lattice: first index and extent per direction,
+      // and which of its sites lie in the fluid space (1) or not (0), in
+      // x-fastest order. Diagnostics marks the sites melt covers on it.
+      std::array<long long, dim> fill_first{}, fill_extent{};
+      std::vector<std::uint8_t>  fill_site;
+      Vec<dim>                   lattice_origin;
+
+      // Scratch of the rate loops, refreshed every evaluation (not state):
+      // 1/rho and P/rho^2 of every particle, so that a pair costs no
+      // division for them.
+      std::vector<double> inverse_density;
+      std::vector<double> pressure_over_density2;
+      // Per-thread accumulators of the symmetric pair loops (thread t owns
+      // entries [t n, (t+1) n)); empty with one thread, which adds into the
+      // particle arrays directly.
+      std::vector<double>   thread_density_rates;
+      std::vector<Vec<dim>> thread_accelerations;
 
       StepContext<dim>
       context()
@@ -135,6 +162,14 @@ namespace sphcast
       add_inlet_layer(const std::size_t k, const double s_layer);
 
       // ---- stepping
+      /// Whether continuity and momentum run in the step starting now: a
+      /// function of the time alone, so a restart needs no extra state.
+      bool
+      flow_active() const
+      {
+        return s.flow_enabled &&
+               (!(s.flow_end_time > 0.) || time < s.flow_end_time);
+      }
       double
       stable_time_step();
       void
@@ -147,6 +182,9 @@ namespace sphcast
       template <class Kernel>
       void
       continuity_rates(const Kernel &W);
+      template <bool diffuse, class Kernel, class Diffusion>
+      void
+      continuity_pass(const Kernel &W, const Diffusion &diffusion);
       template <class Kernel>
       void
       momentum_rates(const Kernel &W);
@@ -164,6 +202,8 @@ namespace sphcast
       inflow_outflow(double dt);
       void
       check_leaks();
+      double
+      covered_fill_fraction() const;
       double
       inlet_speed(std::size_t k, double t) const;
     };
@@ -360,8 +400,12 @@ namespace sphcast
             const Vec<dim> r  = x - inlets[k].centre;
             const double   sn = dot(r, inlets[k].n);
             const double   rr = norm(r - sn * inlets[k].n);
+            // The buffer's outermost sites lie dp/2 inside the inlet's
+            // edge and the first wall column dp/2 outside it; a quarter
+            // spacing keeps that column (a gap there lets melt escape
+            // beside the buffer) and still clears sites off the lattice.
             if (sn > -(n_layers + 1.) * dp && sn < 0.5 * dp &&
-                rr < s.inlets[k].radius + 0.5 * dp)
+                rr < s.inlets[k].radius + 0.25 * dp)
               return true;
           }
         return false;
@@ -539,12 +583,23 @@ namespace sphcast
                                  "");
             }
           std::array<long long, dim> k = f0;
+          for (int d = 0; d < dim; ++d)
+            {
+              fill_first[d]     = f0[d];
+              fill_extent[d]    = f1[d] - f0[d] + 1;
+              lattice_origin[d] = G.lattice_origin()[d];
+            }
           for (;;)
             {
               Vec<dim> x;
               for (int d = 0; d < dim; ++d)
                 x[d] = G.lattice_origin()[d] + (k[d] + 0.5) * dp;
-              if (G.distance(x) > 0.4 * dp && in_box<dim>(x, s.fill_region))
+              // The sites the initial fill would take (same lattice, same
+              // first-wall-row exclusion).
+              const bool site =
+                G.distance(x) > 0.4 * dp && in_box<dim>(x, s.fill_region);
+              fill_site.push_back(site);
+              if (site)
                 ++fill_capacity;
               int d = 0;
               for (; d < dim; ++d)
@@ -597,7 +652,12 @@ namespace sphcast
     void
     Simulation<dim>::Implementation::build_cells()
     {
-      cells.build(p.position, support);
+      // Group 0 the fluid, group 1 everything that bounds it (see CellList):
+      // the rate loops below rely on it, and build_cells() runs before every
+      // flow evaluation, after the kinds of the step are known.
+      cells.build(p.position, support, 2, [this](const std::size_t i) {
+        return p.kind[i] == ParticleKind::fluid ? 0u : 1u;
+      });
       cells_valid = true;
     }
 
@@ -628,7 +688,7 @@ namespace sphcast
     Simulation<dim>::Implementation::stable_time_step()
     {
       double dt = s.max_time_step > 0. ? s.max_time_step : inf;
-      if (s.flow_enabled)
+      if (flow_active())
         {
           double            v2 = 0., a2 = 0.;
           const std::size_t n = p.n_particles();
@@ -747,13 +807,16 @@ namespace sphcast
     void
     Simulation<dim>::Implementation::boundary_extrapolation(const Kernel &W)
     {
-      const std::size_t n     = p.n_particles();
-      const bool        adami = s.boundary == BoundaryModel::adami2012;
+      const bool  adami  = s.boundary == BoundaryModel::adami2012;
+      const auto &sorted = cells.sorted_indices();
+      // Boundary particles in cell order; they scan the fluid group only,
+      // so one deep inside a wall costs 3^dim empty ranges.
+      const std::size_t b_begin = cells.group_range(1).first,
+                        b_end   = cells.group_range(1).second;
 #pragma omp parallel for num_threads(n_threads) schedule(static)
-      for (std::size_t w = 0; w < n; ++w)
+      for (std::size_t k = b_begin; k < b_end; ++k)
         {
-          if (!is_boundary(p.kind[w]))
-            continue;
+          const std::size_t w = sorted[k];
           // Wall acceleration (pistons, inlets) enters the pressure
           // extrapolation; static walls have none.
           Vec<dim> a_w;
@@ -770,26 +833,25 @@ namespace sphcast
           const Vec<dim> ga    = g - a_w;
           double         sum_w = 0., sum_p = 0.;
           Vec<dim>       sum_rho_r, sum_v;
-          cells.for_each_neighbour(w,
-                                   p.position,
-                                   support,
-                                   [&](const std::size_t f,
-                                       const Vec<dim>   &r,
-                                       const double      rn) {
-                                     if (p.kind[f] != ParticleKind::fluid)
-                                       return;
-                                     const double Wwf = W.value(rn);
-                                     sum_w += Wwf;
-                                     sum_p += p.pressure[f] * Wwf;
-                                     sum_rho_r += (p.density[f] * Wwf) * r;
-                                     sum_v += Wwf * p.velocity[f];
-                                   });
+          cells.for_each_neighbour_in_group(
+            w,
+            0,
+            p.position,
+            support,
+            [&](const std::size_t f, const Vec<dim> &r, const double rn) {
+              const double Wwf = W.value(rn);
+              sum_w += Wwf;
+              sum_p += p.pressure[f] * Wwf;
+              sum_rho_r += (p.density[f] * Wwf) * r;
+              sum_v += Wwf * p.velocity[f];
+            });
           const TaitEquationOfState &e =
             eos[p.kind[w] == ParticleKind::wall ? 0 : p.material[w]];
           if (sum_w > 0. && adami)
             {
-              const double pw = std::max(0., (sum_p + dot(ga, sum_rho_r)) / sum_w);
-              p.pressure[w]   = pw;
+              const double pw =
+                std::max(0., (sum_p + dot(ga, sum_rho_r)) / sum_w);
+              p.pressure[w] = pw;
               // Tension below -B has no density; keep the wall just above it.
               p.density[w] =
                 std::max(e.density(pw), 0.5 * e.reference_density());
@@ -812,52 +874,116 @@ namespace sphcast
     void
     Simulation<dim>::Implementation::continuity_rates(const Kernel &W)
     {
-      const std::size_t n       = p.n_particles();
-      const bool        adami   = s.boundary == BoundaryModel::adami2012;
-      const double      rho_ref = eos[0].reference_density();
-      const DensityDiffusionMolteni2009<dim>   molteni(s.delta, h, c0, eta2);
-      const DensityDiffusionFourtakas2019<dim> fourtakas(
-        s.delta, h, c0, eta2, rho_ref, g, s.tait_gamma);
-      const DensityDiffusion dd = s.density_diffusion;
-#pragma omp parallel for num_threads(n_threads) schedule(static)
-      for (std::size_t i = 0; i < n; ++i)
+      const double rho_ref = eos[0].reference_density();
+      switch (s.density_diffusion)
         {
-          if (p.kind[i] != ParticleKind::fluid)
-            {
-              p.density_rate[i] = 0.;
-              continue;
-            }
-          const double   rho_i = p.density[i];
-          const Vec<dim> v_i   = p.velocity[i];
-          // Walls weigh rho0 V0 like the fluid (see momentum_rates()).
-          const double m0_i = eos[p.material[i]].reference_density() * V0;
-          double       drho = 0.;
-          cells.for_each_neighbour(
-            i,
-            p.position,
-            support,
-            [&](const std::size_t j, const Vec<dim> &r, const double rn) {
-              const double F = W.gradient_factor(rn);
-              if (p.kind[j] == ParticleKind::fluid)
-                {
-                  const double m_j = p.mass[j];
-                  drho += m_j * dot(v_i - p.velocity[j], r) * F;
-                  if (dd == DensityDiffusion::fourtakas2019)
-                    drho += fourtakas.rate(
-                      rho_i, p.density[j], r, rn * rn, m_j / p.density[j], F);
-                  else if (dd == DensityDiffusion::molteni2009)
-                    drho += molteni.rate(
-                      rho_i, p.density[j], r, rn * rn, m_j / p.density[j], F);
-                }
-              else if (adami)
-                drho += m0_i * dot(v_i - p.velocity[j], r) * F;
-            });
-          p.density_rate[i] = drho;
+          case DensityDiffusion::fourtakas2019:
+            continuity_pass<true>(W,
+                                  DensityDiffusionFourtakas2019<dim>(s.delta,
+                                                                     h,
+                                                                     c0,
+                                                                     eta2,
+                                                                     rho_ref,
+                                                                     g,
+                                                                     s.tait_gamma));
+            break;
+          case DensityDiffusion::molteni2009:
+            continuity_pass<true>(
+              W, DensityDiffusionMolteni2009<dim>(s.delta, h, c0, eta2));
+            break;
+          default:
+            continuity_pass<false>(
+              W, DensityDiffusionMolteni2009<dim>(0., h, c0, eta2));
+        }
+    }
+
+    // The pair loops are symmetric: each fluid pair is evaluated once (from
+    // the particle that comes first in the cell list's order) and adds to
+    // both particles, halving the kernel, distance and physics work of the
+    // gather form; fluid-boundary pairs are gathered by the fluid particle.
+    // With several threads each thread adds into its own accumulator, summed
+    // in thread order afterwards: reproducible for a given thread count.
+    template <int dim>
+    template <bool diffuse, class Kernel, class Diffusion>
+    void
+    Simulation<dim>::Implementation::continuity_pass(const Kernel    &W,
+                                                     const Diffusion &dd)
+    {
+      const std::size_t n     = p.n_particles();
+      const bool        adami = s.boundary == BoundaryModel::adami2012;
+      const unsigned    T     = n_threads;
+      const auto       &sorted  = cells.sorted_indices();
+      const std::size_t f_begin = cells.group_range(0).first,
+                        f_end   = cells.group_range(0).second;
+      const auto       &x = p.position;
+      const auto       &v = p.velocity;
+      std::fill(p.density_rate.begin(), p.density_rate.end(), 0.);
+      inverse_density.resize(n);
+      for (std::size_t i = 0; i < n; ++i)
+        inverse_density[i] = 1. / p.density[i];
+      if (T > 1)
+        thread_density_rates.assign(T * n, 0.);
+#pragma omp parallel num_threads(T)
+      {
+        double *acc = T > 1 ? thread_density_rates.data() +
+                                std::size_t(omp_get_thread_num()) * n :
+                              p.density_rate.data();
+#pragma omp for schedule(static)
+        for (std::size_t k = f_begin; k < f_end; ++k)
+          {
+            const std::size_t i     = sorted[k];
+            const double      rho_i = p.density[i];
+            const double      m_i   = p.mass[i];
+            const double      V_i   = m_i * inverse_density[i];
+            const Vec<dim>    v_i   = v[i];
+            double            drho  = 0.;
+            cells.for_each_later_neighbour(
+              k,
+              x,
+              support,
+              [&](const std::size_t j,
+                  const Vec<dim>   &r,
+                  const double rn) SPHCAST_ALWAYS_INLINE {
+                const double F   = W.gradient_factor(rn);
+                const double vrF = dot(v_i - v[j], r) * F;
+                double       d_i = p.mass[j] * vrF, d_j = m_i * vrF;
+                if constexpr (diffuse)
+                  {
+                    const double psi = dd.flux(rho_i, p.density[j], r, rn * rn, F);
+                    d_i += psi * (p.mass[j] * inverse_density[j]);
+                    d_j -= psi * V_i;
+                  }
+                drho += d_i;
+                acc[j] += d_j;
+              });
+            // Walls weigh rho0 V0 like the fluid (see momentum_rates()).
+            if (adami)
+              {
+                double sum = 0.;
+                cells.for_each_neighbour_in_group(
+                  i,
+                  1,
+                  x,
+                  support,
+                  [&](const std::size_t j, const Vec<dim> &r, const double rn) {
+                    sum += dot(v_i - v[j], r) * W.gradient_factor(rn);
+                  });
+                drho += eos[p.material[i]].reference_density() * V0 * sum;
+              }
+            acc[i] += drho;
+          }
+      }
+      if (T > 1)
+        {
+#pragma omp parallel for num_threads(T) schedule(static)
+          for (std::size_t i = 0; i < n; ++i)
+            for (unsigned t = 0; t < T; ++t)
+              p.density_rate[i] += thread_density_rates[t * n + i];
         }
     }
 
     // Momentum (seed eq. 17): symmetric pressure term, viscosity, walls,
-    // gravity.
+    // gravity; symmetric pair loop as continuity_pass().
     template <int dim>
     template <class Kernel>
     void
@@ -870,105 +996,153 @@ namespace sphcast
       const ViscosityMorris1997<dim> morris(eta2);
       const ViscosityModel           visc            = s.viscosity;
       const bool                     per_particle_mu = !p.viscosity.empty();
+      const bool     uniform_mu = !per_particle_mu && mu.size() == 1;
+      const double   mu_ij_uniform =
+        uniform_mu && mu[0] > 0. ? 4. * mu[0] * mu[0] / (mu[0] + mu[0]) : 0.;
+      const unsigned T       = n_threads;
+      const auto    &sorted  = cells.sorted_indices();
+      const std::size_t f_begin = cells.group_range(0).first,
+                        f_end   = cells.group_range(0).second;
+      const auto    &x = p.position;
+      const auto    &v = p.velocity;
       // Monaghan (1994) repulsion with r0 = dp and D = 0.1 c0^2: strong
       // enough to stop a particle at the sound speed's tenth (the flow's
       // scale), soft enough that its stiffness 8 D/r0^2 stays inside the
       // acoustic step.
       const double D = 0.1 * c0 * c0, r0 = dp;
-      std::size_t  pairs = 0;
-#pragma omp parallel for num_threads(n_threads) reduction(+ : pairs) schedule(static)
+      inverse_density.resize(n);
+      pressure_over_density2.resize(n);
       for (std::size_t i = 0; i < n; ++i)
         {
-          if (p.kind[i] != ParticleKind::fluid)
-            {
-              p.acceleration[i] = Vec<dim>();
-              continue;
-            }
-          const double   rho_i = p.density[i];
-          const double   P_i   = p.pressure[i] / (rho_i * rho_i);
-          const Vec<dim> v_i   = p.velocity[i];
-          const double   mu_i =
-            per_particle_mu ? p.viscosity[i] : mu[p.material[i]];
-          // Wall mass rho0 V0 like the fluid's: a wall particle at the
-          // fluid's pressure then has the fluid's volume m/rho, and
-          // sum_j V_j grad W stays zero across the wall. A fixed wall volume
-          // (mass rho_w V0) pushes the fluid off the wall with a force
-          // ~ P^2/(rho c^2) (measured: 0.6 m/s^2 at 10 cm of water).
-          const double m0_i = eos[p.material[i]].reference_density() * V0;
-          Vec<dim>     a;
-          std::size_t  local_pairs = 0;
-          cells.for_each_neighbour(
-            i,
-            p.position,
-            support,
-            [&](const std::size_t j, const Vec<dim> &r, const double rn) {
-              ++local_pairs;
-              const double F  = W.gradient_factor(rn);
-              const double r2 = rn * rn;
-              if (p.kind[j] == ParticleKind::fluid)
-                {
-                  const double rho_j = p.density[j];
-                  const double m_j   = p.mass[j];
-                  const double P_j   = p.pressure[j] / (rho_j * rho_j);
-                  a -= (m_j * (P_i + P_j) * F) * r;
-                  const double mu_j =
-                    per_particle_mu ? p.viscosity[j] : mu[p.material[j]];
-                  if (visc == ViscosityModel::cleary1998 && mu_i + mu_j > 0.)
-                    a += cleary.acceleration(v_i - p.velocity[j],
-                                             r,
-                                             r2,
-                                             m_j,
-                                             rho_i,
-                                             rho_j,
-                                             4. * mu_i * mu_j / (mu_i + mu_j),
-                                             F);
-                  else if (visc == ViscosityModel::morris1997)
-                    a += morris.acceleration(v_i - p.velocity[j],
-                                             r2,
-                                             m_j,
-                                             rho_i,
-                                             rho_j,
-                                             mu_i + mu_j,
-                                             F);
-                }
-              else if (adami)
-                {
-                  const double rho_j = p.density[j];
-                  const double P_j   = p.pressure[j] / (rho_j * rho_j);
-                  a -= (m0_i * (P_i + P_j) * F) * r;
-                  if (no_slip && mu_i > 0.)
-                    {
-                      const Vec<dim> v_ij = v_i - wall_viscous_velocity[j];
-                      if (visc == ViscosityModel::cleary1998)
-                        a += cleary.acceleration(
-                          v_ij, r, r2, m0_i, rho_i, rho_j, 2. * mu_i, F);
-                      else if (visc == ViscosityModel::morris1997)
-                        a += morris.acceleration(
-                          v_ij, r2, m0_i, rho_i, rho_j, 2. * mu_i, F);
-                    }
-                }
-              else
-                {
-                  if (rn < r0)
-                    {
-                      const double q2 = r0 * r0 / r2, q4 = q2 * q2;
-                      a += (D * (q4 * q4 * q4 - q4) / r2) * r;
-                    }
-                  if (no_slip && mu_i > 0.)
-                    {
-                      const Vec<dim> v_ij = v_i - p.velocity[j];
-                      if (visc == ViscosityModel::cleary1998)
-                        a += cleary.acceleration(
-                          v_ij, r, r2, m0_i, rho_i, rho_i, 2. * mu_i, F);
-                      else if (visc == ViscosityModel::morris1997)
-                        a += morris.acceleration(
-                          v_ij, r2, m0_i, rho_i, rho_i, 2. * mu_i, F);
-                    }
-                }
-            });
-          p.acceleration[i] = a + g;
-          pairs += local_pairs;
+          inverse_density[i] = 1. / p.density[i];
+          pressure_over_density2[i] =
+            p.pressure[i] * inverse_density[i] * inverse_density[i];
         }
+      const auto &ir   = inverse_density;
+      const auto &prr  = pressure_over_density2;
+      std::fill(p.acceleration.begin(), p.acceleration.end(), Vec<dim>());
+      if (T > 1)
+        thread_accelerations.assign(T * n, Vec<dim>());
+      std::size_t pairs = 0;
+#pragma omp parallel num_threads(T) reduction(+ : pairs)
+      {
+        Vec<dim> *acc = T > 1 ? thread_accelerations.data() +
+                                  std::size_t(omp_get_thread_num()) * n :
+                                p.acceleration.data();
+#pragma omp for schedule(static)
+        for (std::size_t k = f_begin; k < f_end; ++k)
+          {
+            const std::size_t i     = sorted[k];
+            const double      rho_i = p.density[i];
+            const double      P_i   = prr[i];
+            const double      ir_i  = ir[i];
+            const double      m_i   = p.mass[i];
+            const Vec<dim>    v_i   = v[i];
+            const double      mu_i =
+              per_particle_mu ? p.viscosity[i] : mu[p.material[i]];
+            // Wall mass rho0 V0 like the fluid's: a wall particle at the
+            // fluid's pressure then has the fluid's volume m/rho, and
+            // sum_j V_j grad W stays zero across the wall. A fixed wall
+            // volume (mass rho_w V0) pushes the fluid off the wall with a
+            // force ~ P^2/(rho c^2) (measured: 0.6 m/s^2 at 10 cm of water).
+            const double m0_i = eos[p.material[i]].reference_density() * V0;
+            Vec<dim>     a;
+            std::size_t  local_pairs = 0;
+            cells.for_each_later_neighbour(
+              k,
+              x,
+              support,
+              [&](const std::size_t j,
+                  const Vec<dim>   &r,
+                  const double rn) SPHCAST_ALWAYS_INLINE {
+                local_pairs += 2; // the pair i-j seen from both sides
+                const double F    = W.gradient_factor(rn);
+                const double m_j  = p.mass[j];
+                // i gains -m_j c r (+ m_j s v_ij), j gains m_i c r (- ...).
+                double       c    = (P_i + prr[j]) * F;
+                const Vec<dim> v_ij = v_i - v[j];
+                if (visc == ViscosityModel::cleary1998)
+                  {
+                    double mu_ij = mu_ij_uniform;
+                    if (!uniform_mu)
+                      {
+                        const double mu_j = per_particle_mu ?
+                                              p.viscosity[j] :
+                                              mu[p.material[j]];
+                        mu_ij = mu_i + mu_j > 0. ?
+                                  4. * mu_i * mu_j / (mu_i + mu_j) :
+                                  0.;
+                      }
+                    c -= cleary.pair_factor(
+                      v_ij, r, rn * rn, ir_i * ir[j], mu_ij, F);
+                  }
+                Vec<dim> f = c * r;
+                if (visc == ViscosityModel::morris1997)
+                  {
+                    const double mu_j =
+                      per_particle_mu ? p.viscosity[j] : mu[p.material[j]];
+                    f -= morris.pair_factor(
+                           rn * rn, ir_i * ir[j], mu_i + mu_j, F) *
+                         v_ij;
+                  }
+                a -= m_j * f;
+                acc[j] += m_i * f;
+              });
+            cells.for_each_neighbour_in_group(
+              i,
+              1,
+              x,
+              support,
+              [&](const std::size_t j, const Vec<dim> &r, const double rn) {
+                ++local_pairs;
+                const double F  = W.gradient_factor(rn);
+                const double r2 = rn * rn;
+                if (adami)
+                  {
+                    a -= (m0_i * (P_i + prr[j]) * F) * r;
+                    if (no_slip && mu_i > 0.)
+                      {
+                        const double   rho_j = p.density[j];
+                        const Vec<dim> v_ij = v_i - wall_viscous_velocity[j];
+                        if (visc == ViscosityModel::cleary1998)
+                          a += cleary.acceleration(
+                            v_ij, r, r2, m0_i, rho_i, rho_j, 2. * mu_i, F);
+                        else if (visc == ViscosityModel::morris1997)
+                          a += morris.acceleration(
+                            v_ij, r2, m0_i, rho_i, rho_j, 2. * mu_i, F);
+                      }
+                  }
+                else
+                  {
+                    if (rn < r0)
+                      {
+                        const double q2 = r0 * r0 / r2, q4 = q2 * q2;
+                        a += (D * (q4 * q4 * q4 - q4) / r2) * r;
+                      }
+                    if (no_slip && mu_i > 0.)
+                      {
+                        const Vec<dim> v_ij = v_i - v[j];
+                        if (visc == ViscosityModel::cleary1998)
+                          a += cleary.acceleration(
+                            v_ij, r, r2, m0_i, rho_i, rho_i, 2. * mu_i, F);
+                        else if (visc == ViscosityModel::morris1997)
+                          a += morris.acceleration(
+                            v_ij, r2, m0_i, rho_i, rho_i, 2. * mu_i, F);
+                      }
+                  }
+              });
+            acc[i] += a;
+            pairs += local_pairs;
+          }
+      }
+#pragma omp parallel for num_threads(T) schedule(static)
+      for (std::size_t i = 0; i < n; ++i)
+        if (p.kind[i] == ParticleKind::fluid)
+          {
+            for (unsigned t = 0; t < T && T > 1; ++t)
+              p.acceleration[i] += thread_accelerations[t * n + i];
+            p.acceleration[i] += g;
+          }
       interactions = pairs;
     }
 
@@ -1132,6 +1306,70 @@ namespace sphcast
       n_leaked = leaked;
     }
 
+    // Share of the fill region's fluid-space lattice sites with melt (fluid
+    // or frozen) closer than dp. Melt at rest on the lattice covers every
+    // site; melt that takes more room per particle than dp^d (the WCSPH
+    // free-surface volume error, docs/verification.md: 6-7 % after a
+    // poured jet's splash) covers them with fewer particles, which a
+    // particle count against the site count (Diagnostics::
+    // fill_mass_fraction) reports as a cavity that never fills. dp is the
+    // lattice spacing: the farthest a site is from its nearest particle in a
+    // continuous melt is dp/sqrt(2) (2D), dp sqrt(3)/2 (3D) on the lattice,
+    // a little more when disordered, and a site a spacing or more beyond the
+    // free surface stays empty.
+    template <int dim>
+    double
+    Simulation<dim>::Implementation::covered_fill_fraction() const
+    {
+      std::vector<std::uint8_t> covered(fill_site.size(), 0);
+      const std::size_t         n   = p.n_particles();
+      const double              dp2 = dp * dp;
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          if (p.kind[i] != ParticleKind::fluid &&
+              p.kind[i] != ParticleKind::frozen)
+            continue;
+          // Sites within dp of x: per direction the two lattice indices
+          // around it, k0 = floor((x - origin)/dp - 1/2) and k0 + 1.
+          std::array<long long, dim> k0{};
+          bool                       near_box = true;
+          for (int d = 0; d < dim; ++d)
+            {
+              const double u = (p.position[i][d] - lattice_origin[d]) / dp - 0.5;
+              if (!(u > fill_first[d] - 2. && u < fill_first[d] + fill_extent[d] + 1.))
+                near_box = false;
+              else
+                k0[d] = static_cast<long long>(std::floor(u));
+            }
+          if (!near_box)
+            continue;
+          for (int c = 0; c < (1 << dim); ++c)
+            {
+              std::size_t index = 0, stride = 1;
+              double      r2    = 0.;
+              bool        in    = true;
+              for (int d = 0; d < dim; ++d)
+                {
+                  const long long kd = k0[d] + ((c >> d) & 1);
+                  const long long ld = kd - fill_first[d];
+                  if (ld < 0 || ld >= fill_extent[d])
+                    in = false;
+                  const double xd =
+                    lattice_origin[d] + (kd + 0.5) * dp - p.position[i][d];
+                  r2 += xd * xd;
+                  index += static_cast<std::size_t>(ld) * stride;
+                  stride *= static_cast<std::size_t>(fill_extent[d]);
+                }
+              if (in && r2 < dp2)
+                covered[index] = 1;
+            }
+        }
+      std::size_t n_covered = 0;
+      for (std::size_t k = 0; k < covered.size(); ++k)
+        n_covered += covered[k] & fill_site[k];
+      return static_cast<double>(n_covered) / fill_capacity;
+    }
+
     // ---------------------------------------------------------------- public
 
     template <int dim>
@@ -1158,12 +1396,20 @@ namespace sphcast
     double
     Simulation<dim>::step()
     {
-      Implementation &I      = *impl;
-      auto           &p      = I.p;
-      const double    dt     = I.stable_time_step();
+      // Phases of the profile (SectionTimer: one clock read per boundary).
+      static const unsigned int t_search = SectionTimer::section(
+                                  "sph_neighbour_search"),
+                                t_forces =
+                                  SectionTimer::section("sph_forces"),
+                                t_integrate =
+                                  SectionTimer::section("sph_integration");
+      SectionTimer::Scope timer(t_integrate);
+      Implementation     &I  = *impl;
+      auto               &p  = I.p;
+      const double        dt = I.stable_time_step();
       I.last_dt              = dt;
       const std::size_t n    = p.n_particles();
-      const bool        flow = I.s.flow_enabled;
+      const bool        flow = I.flow_active();
 
       if (flow)
         {
@@ -1209,7 +1455,20 @@ namespace sphcast
           I.inflow_outflow(dt);
           I.cells_valid = false;
         }
+      else if (I.s.flow_enabled)
+        // Past Flow/End time the melt rests: what motion was left (the
+        // settled pool's acoustic jitter) is dropped, so that advection
+        // does not continue in the thermal fields' outputs. The cell list
+        // is built once more on the final positions, then kept.
+        for (std::size_t i = 0; i < n; ++i)
+          if (p.kind[i] == ParticleKind::fluid ||
+              p.kind[i] == ParticleKind::inlet)
+            {
+              p.velocity[i]     = Vec<dim>();
+              p.acceleration[i] = Vec<dim>();
+            }
 
+      timer.switch_to(t_search);
       if (!I.cells_valid)
         {
           if (I.s.reorder_interval > 0 && I.steps % I.s.reorder_interval == 0)
@@ -1222,6 +1481,7 @@ namespace sphcast
         }
 
       StepContext<dim> ctx = I.context();
+      timer.switch_to(t_forces);
       if (flow)
         {
           I.update_density(dt);
@@ -1232,10 +1492,19 @@ namespace sphcast
             if (p.kind[i] == ParticleKind::fluid)
               p.velocity[i] += (0.5 * dt) * p.acceleration[i];
         }
+      // Each module is its own section ("module:" + name), the melt-mould
+      // exchange apart from the heat conduction.
       for (auto &mod : I.modules)
-        mod->compute_rates(ctx);
+        {
+          timer.switch_to(SectionTimer::section("module:" + mod->name()));
+          mod->compute_rates(ctx);
+        }
       for (auto &mod : I.modules)
-        mod->integrate(ctx);
+        {
+          timer.switch_to(SectionTimer::section("module:" + mod->name()));
+          mod->integrate(ctx);
+        }
+      timer.switch_to(t_integrate);
 
       I.time += dt;
       ++I.steps;
@@ -1302,10 +1571,16 @@ namespace sphcast
 #pragma omp parallel for num_threads(I.n_threads) reduction(+ : ke, pe, ee, mass, in_fill) reduction(max : err, v2) schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         {
-          // Frozen melt stays in the mass ledger (it is still inside) but
-          // neither moves nor stores elastic energy.
+          // Frozen melt stays in the mass ledger (it is still inside) and
+          // fills the cavity as much as liquid does (a chill freezing the
+          // first melt must not make the fill fraction fall), but neither
+          // moves nor stores elastic energy.
           if (p.kind[i] == ParticleKind::frozen)
-            mass += p.mass[i];
+            {
+              mass += p.mass[i];
+              if (fill && in_box<dim>(p.position[i], I.s.fill_region))
+                ++in_fill;
+            }
           if (p.kind[i] != ParticleKind::fluid)
             continue;
           const double m = p.mass[i];
@@ -1329,9 +1604,10 @@ namespace sphcast
       r.n_leaked          = I.n_leaked;
       r.max_density_error = err;
       r.max_speed         = std::sqrt(v2);
-      r.fill_fraction =
+      r.fill_mass_fraction =
         fill ? std::min(1., static_cast<double>(in_fill) / I.fill_capacity) :
                0.;
+      r.fill_fraction = fill ? I.covered_fill_fraction() : 0.;
       return r;
     }
 
@@ -1435,7 +1711,11 @@ namespace sphcast
       const std::size_t     bytes =
         I.p.memory_consumption() + I.cells.memory_consumption() +
         I.wall_viscous_velocity.capacity() * sizeof(Vec<dim>) +
-        I.piston_of.capacity() + I.inlet_of.capacity();
+        I.piston_of.capacity() + I.inlet_of.capacity() +
+        (I.inverse_density.capacity() + I.pressure_over_density2.capacity() +
+         I.thread_density_rates.capacity()) *
+          sizeof(double) +
+        I.thread_accelerations.capacity() * sizeof(Vec<dim>);
       return static_cast<double>(bytes) / n;
     }
 
@@ -1451,6 +1731,161 @@ namespace sphcast
     Simulation<dim>::settings() const
     {
       return impl->s;
+    }
+
+    template <int dim>
+    void
+    Simulation<dim>::save_state(StateArchive &a) const
+    {
+      using namespace state_io;
+      const Implementation &I = *impl;
+      const Particles<dim> &p = I.p;
+      const std::string     P = "sph/particles/";
+      a.put_integer("sph/dimension", dim);
+      put_vecs<dim>(a, P + "position", p.position);
+      put_vecs<dim>(a, P + "velocity", p.velocity);
+      put_vecs<dim>(a, P + "acceleration", p.acceleration);
+      a.put_reals(P + "density", p.density);
+      a.put_reals(P + "density_rate", p.density_rate);
+      a.put_reals(P + "pressure", p.pressure);
+      a.put_reals(P + "mass", p.mass);
+      put_ints(a, P + "kind", p.kind);
+      put_ints(a, P + "material", p.material);
+      put_ints(a, P + "id", p.id);
+      a.put_reals(P + "enthalpy", p.enthalpy);
+      a.put_reals(P + "enthalpy_rate", p.enthalpy_rate);
+      a.put_reals(P + "temperature", p.temperature);
+      a.put_reals(P + "solid_fraction", p.solid_fraction);
+      a.put_reals(P + "viscosity", p.viscosity);
+      a.put_integer(P + "next_id", static_cast<std::int64_t>(p.next_id));
+      a.put_integers(P + "flags",
+                     {p.heat_enabled ? 1 : 0,
+                      p.solidification_enabled ? 1 : 0});
+      a.put_real(P + "viscosity_of_new_particles",
+                 p.viscosity_of_new_particles);
+
+      put_vecs<dim>(a, "sph/wall_viscous_velocity", I.wall_viscous_velocity);
+      put_ints(a, "sph/piston_of", I.piston_of);
+      put_ints(a, "sph/inlet_of", I.inlet_of);
+      std::vector<double> s_last;
+      for (const auto &in : I.inlets)
+        s_last.push_back(in.s_last);
+      a.put_reals("sph/inlets/s_last", std::move(s_last));
+
+      a.put_real("sph/time", I.time);
+      a.put_integer("sph/steps", static_cast<std::int64_t>(I.steps));
+      a.put_real("sph/last_dt", I.last_dt);
+      a.put_reals("sph/mass_ledger", {I.mass_injected, I.mass_removed});
+      a.put_integers("sph/counters",
+                     {static_cast<std::int64_t>(I.n_leaked),
+                      static_cast<std::int64_t>(I.interactions),
+                      static_cast<std::int64_t>(I.fill_capacity),
+                      I.cells_valid ? 1 : 0});
+      a.put_reals("sph/probe_arrival", I.arrival);
+      a.put_integer("sph/n_modules",
+                    static_cast<std::int64_t>(I.modules.size()));
+      for (std::size_t k = 0; k < I.modules.size(); ++k)
+        {
+          const std::string prefix = "sph/modules/" + std::to_string(k) + "_" +
+                                     I.modules[k]->name() + "/";
+          a.put_text(prefix + "name", I.modules[k]->name());
+          I.modules[k]->save_state(a, prefix);
+        }
+    }
+
+    template <int dim>
+    void
+    Simulation<dim>::load_state(const StateArchive &a)
+    {
+      using namespace state_io;
+      Implementation &I = *impl;
+      Particles<dim> &p = I.p;
+      if (a.integer("sph/dimension") != dim)
+        throw std::runtime_error("the saved SPH state is of another "
+                                 "dimension");
+      if (a.integer("sph/n_modules") != static_cast<long>(I.modules.size()))
+        throw std::runtime_error("the saved SPH state has another set of "
+                                 "physics modules");
+      if (a.integers("sph/counters").size() != 4 ||
+          a.integers("sph/counters")[2] !=
+            static_cast<std::int64_t>(I.fill_capacity) ||
+          a.reals("sph/inlets/s_last").size() != I.inlets.size() ||
+          a.reals("sph/probe_arrival").size() != I.arrival.size())
+        throw std::runtime_error("the saved SPH state is of another scene");
+
+      const std::string P = "sph/particles/";
+      p.position          = get_vecs<dim>(a, P + "position");
+      const std::size_t n = p.position.size();
+      p.velocity          = get_vecs<dim>(a, P + "velocity");
+      p.acceleration      = get_vecs<dim>(a, P + "acceleration");
+      p.density           = a.reals(P + "density");
+      p.density_rate      = a.reals(P + "density_rate");
+      p.pressure          = a.reals(P + "pressure");
+      p.mass              = a.reals(P + "mass");
+      p.kind              = get_ints<ParticleKind>(a, P + "kind");
+      p.material          = get_ints<std::uint8_t>(a, P + "material");
+      p.id                = get_ints<std::uint64_t>(a, P + "id");
+      p.enthalpy          = a.reals(P + "enthalpy");
+      p.enthalpy_rate     = a.reals(P + "enthalpy_rate");
+      p.temperature       = a.reals(P + "temperature");
+      p.solid_fraction    = a.reals(P + "solid_fraction");
+      p.viscosity         = a.reals(P + "viscosity");
+      p.next_id         = static_cast<std::uint64_t>(a.integer(P + "next_id"));
+      const auto &flags = a.integers(P + "flags");
+      p.heat_enabled    = flags.at(0) != 0;
+      p.solidification_enabled     = flags.at(1) != 0;
+      p.viscosity_of_new_particles = a.real(P + "viscosity_of_new_particles");
+      for (const std::size_t m : {p.velocity.size(),
+                                  p.acceleration.size(),
+                                  p.density.size(),
+                                  p.density_rate.size(),
+                                  p.pressure.size(),
+                                  p.mass.size(),
+                                  p.kind.size(),
+                                  p.material.size(),
+                                  p.id.size()})
+        check_size("sph/particles", m, n);
+      for (const auto *v : {&p.enthalpy,
+                            &p.enthalpy_rate,
+                            &p.temperature,
+                            &p.solid_fraction,
+                            &p.viscosity})
+        if (!v->empty())
+          check_size("sph/particles", v->size(), n);
+
+      I.wall_viscous_velocity = get_vecs<dim>(a, "sph/wall_viscous_velocity");
+      I.piston_of             = get_ints<std::uint8_t>(a, "sph/piston_of");
+      I.inlet_of              = get_ints<std::uint8_t>(a, "sph/inlet_of");
+      const auto &s_last      = a.reals("sph/inlets/s_last");
+      for (std::size_t k = 0; k < I.inlets.size(); ++k)
+        I.inlets[k].s_last = s_last[k];
+
+      I.time               = a.real("sph/time");
+      I.steps              = static_cast<unsigned long>(a.integer("sph/steps"));
+      I.last_dt            = a.real("sph/last_dt");
+      const auto &ledger   = a.reals("sph/mass_ledger");
+      I.mass_injected      = ledger.at(0);
+      I.mass_removed       = ledger.at(1);
+      const auto &counters = a.integers("sph/counters");
+      I.n_leaked           = static_cast<std::size_t>(counters[0]);
+      I.interactions       = static_cast<std::size_t>(counters[1]);
+      I.arrival            = a.reals("sph/probe_arrival");
+
+      for (std::size_t k = 0; k < I.modules.size(); ++k)
+        {
+          const std::string prefix = "sph/modules/" + std::to_string(k) + "_" +
+                                     I.modules[k]->name() + "/";
+          if (!a.contains(prefix + "name"))
+            throw std::runtime_error("the saved SPH state lacks the module " +
+                                     I.modules[k]->name());
+          I.modules[k]->load_state(a, prefix);
+        }
+      // The cell list is a function of the positions: rebuilt, it is the
+      // one the saving run held. Left invalid where that run's was (then
+      // the next step rebuilds it, reordering on its schedule).
+      I.cells_valid = false;
+      if (counters[3] != 0)
+        I.build_cells();
     }
 
     template class Simulation<2>;

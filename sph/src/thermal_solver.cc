@@ -416,6 +416,48 @@ namespace sphcast
 
 
 
+    template <int dim>
+    void
+    ThermalSolver<dim>::save_state(StateArchive      &archive,
+                                   const std::string &prefix) const
+    {
+      archive.put_reals(prefix + "ledger",
+                        {energy.initial_content,
+                         energy.content,
+                         energy.heat_to_walls,
+                         energy.net_inflow,
+                         energy.kinetic_energy_removed_at_freezing});
+      archive.put_reals(prefix + "clock", {current_time, last_wall_heat_rate});
+      archive.put_integer(prefix + "frozen_count",
+                          static_cast<std::int64_t>(frozen_count));
+      outputs.save_state(archive, prefix + "casting_outputs/");
+    }
+
+
+
+    template <int dim>
+    void
+    ThermalSolver<dim>::load_state(const StateArchive &archive,
+                                   const std::string  &prefix)
+    {
+      const std::vector<double> &l = archive.reals(prefix + "ledger");
+      const std::vector<double> &c = archive.reals(prefix + "clock");
+      if (l.size() != 5 || c.size() != 2)
+        throw std::runtime_error("the saved thermal state is damaged");
+      energy.initial_content                    = l[0];
+      energy.content                            = l[1];
+      energy.heat_to_walls                      = l[2];
+      energy.net_inflow                         = l[3];
+      energy.kinetic_energy_removed_at_freezing = l[4];
+      current_time                              = c[0];
+      last_wall_heat_rate                       = c[1];
+      frozen_count =
+        static_cast<std::size_t>(archive.integer(prefix + "frozen_count"));
+      outputs.load_state(archive, prefix + "casting_outputs/");
+    }
+
+
+
     template class ThermalSolver<2>;
     template class ThermalSolver<3>;
   } // namespace sph

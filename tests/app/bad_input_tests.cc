@@ -158,3 +158,19 @@ TEST(BadInput, JsonCaseFilesAreCheckedToo)
   EXPECT_NE(r.err.find("Dimension"), std::string::npos) << r.err;
   EXPECT_TRUE(nothing_written(dir));
 }
+
+// Flow/End time while the inlet still pours would freeze the stream in
+// mid-air: refused, naming the parameter.
+TEST(BadInput, FlowEndingWhileAnInletPoursIsRejected)
+{
+  expect_rejected("flow_ends_while_pouring",
+                  "run",
+                  "subsection Geometry\n"
+                  "  set Particle spacing = 0.002\n"
+                  "  set Container boxes = 0,0 : 0.04,0.04\nend\n"
+                  "subsection Inflow\n"
+                  "  set Inlets = 0.02,0.03 : 0,-1 : 0.004\n"
+                  "  set Speed table = 0:0.5, 0.2:0.5\nend\n"
+                  "subsection Flow\n  set End time = 0.1\nend\n",
+                  {"case.prm", "Flow/End time", "speed table"});
+}

@@ -224,11 +224,11 @@ INSTANTIATE_TEST_SUITE_P(Input,
 
 // The die under the melt only warms: its thermocouple 0.5 mm below the
 // cavity floor never drops below the initial 200 °C and ends above it.
-// DISABLED: the FEM's consistent mass matrix undershoots next to a sudden
-// surface heat load on a coarse mesh (measured: 198 °C here, -40 °C in the
-// sand of input/gravity_plate_2d.prm), a known defect of the mould solver
-// (issue 4) until it lumps the mass; the assertions are the physics'.
-TEST(RunCases, DISABLED_MouldUnderTheMeltOnlyWarms)
+// (With the consistent mass matrix, `Mould/Mass matrix = Consistent`, the
+// FEM undershoots next to the sudden surface load on these 2 mm cells:
+// 198 °C here, -40 °C in the sand of input/gravity_plate_2d.prm; the
+// default lumped matrix cannot, issue 4.)
+TEST(RunCases, MouldUnderTheMeltOnlyWarms)
 {
   const std::string dir = fresh_directory("run_tiny_coupled_probe");
   write_text(dir + "/case.prm", tiny_coupled_case(0.1));

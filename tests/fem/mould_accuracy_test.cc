@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <gtest/gtest.h>
+#include <sphcast/fem/mould_reference_cases.h>
 #include <sphcast/fem/mould_solver.h>
 
 using namespace sphcast::fem;
@@ -31,28 +32,12 @@ namespace
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
   }
 
-  /// Steady manufactured solution T = T0 + A sin(pi x) sin(pi y) on the unit
-  /// square, reached by one backward-Euler step of 1e8 s.
+  /// Steady manufactured solution (fem/mould_reference_cases.h, shared
+  /// with `sphcast bench`): L2 error.
   double
   manufactured_error(const unsigned int degree, const unsigned int n)
   {
-    MouldSettings s    = block(2,
-                            {{1., 1., 1.}},
-                            {{n, n, 1}},
-                            constant_material("unit", 1., 1., 1.));
-    s.fe_degree        = degree;
-    s.linear_tolerance = 1e-13;
-    s.boundaries = {condition({"outer"}, BoundaryType::temperature, 300.)};
-    s.initial_temperature = 300.;
-    const double   A      = 50.;
-    MouldSolver<2> solver(s, MPI_COMM_SELF);
-    solver.set_heat_source([A](const std::array<double, 2> &x, double) {
-      return 2. * pi * pi * A * std::sin(pi * x[0]) * std::sin(pi * x[1]);
-    });
-    solver.advance(1e8);
-    return solver.l2_error([A](const std::array<double, 2> &x) {
-      return 300. + A * std::sin(pi * x[0]) * std::sin(pi * x[1]);
-    });
+    return manufactured_solution(degree, n, MPI_COMM_SELF).l2_error;
   }
 
   /// Centre and off-centre temperature of the decaying mode
@@ -126,6 +111,68 @@ TEST(MouldAccuracy, ManufacturedSolutionSpaceOrderQ2)
   std::cout << "Q2 L2 errors " << e[0] << " " << e[1] << " " << e[2]
             << " order " << order << std::endl;
   EXPECT_NEAR(order, 3., 0.2);
+}
+
+
+
+namespace
+{
+  /// L2 error at t = 0.05 s of the decaying mode T0 + A sin(pi x) sin(pi y)
+  /// exp(-2 pi^2 t) on the unit square (walls at T0), Crank-Nicolson with
+  /// dt = 2.5e-4 s: the time error (~1e-6 of the mode) lies far below the
+  /// space error, so the fit measures the order in space of a transient,
+  /// which the steady manufactured solution cannot (its capacity term
+  /// vanishes).
+  double
+  transient_error(const unsigned int degree,
+                  const unsigned int n,
+                  const MassMatrix   mass)
+  {
+    MouldSettings s    = block(2,
+                            {{1., 1., 1.}},
+                            {{n, n, 1}},
+                            constant_material("unit", 1., 1., 1.));
+    s.fe_degree        = degree;
+    s.mass_matrix      = mass;
+    s.theta            = 0.5;
+    s.linear_tolerance = 1e-14;
+    s.boundaries = {condition({"outer"}, BoundaryType::temperature, 300.)};
+    MouldSolver<2> solver(s, MPI_COMM_SELF);
+    const double   A = 50.;
+    solver.set_temperature([A](const std::array<double, 2> &x) {
+      return 300. + A * std::sin(pi * x[0]) * std::sin(pi * x[1]);
+    });
+    for (unsigned int i = 0; i < 200; ++i)
+      solver.advance(2.5e-4);
+    const double decay = std::exp(-2. * pi * pi * solver.time());
+    return solver.l2_error([A, decay](const std::array<double, 2> &x) {
+      return 300. + A * decay * std::sin(pi * x[0]) * std::sin(pi * x[1]);
+    });
+  }
+} // namespace
+
+
+
+TEST(MouldAccuracy, TransientSpaceOrderLumpedAndConsistent)
+{
+  for (const unsigned int degree : {1u, 2u})
+    for (const MassMatrix mass : {MassMatrix::lumped, MassMatrix::consistent})
+      {
+        std::vector<double> h, e;
+        for (const unsigned int n : degree == 1 ?
+                                      std::vector<unsigned int>{8, 16, 32} :
+                                      std::vector<unsigned int>{4, 8, 16})
+          {
+            h.push_back(1. / n);
+            e.push_back(transient_error(degree, n, mass));
+          }
+        const double order = fitted_order(h, e);
+        std::cout << "transient Q" << degree
+                  << (mass == MassMatrix::lumped ? " lumped" : " consistent")
+                  << ": L2 errors " << e[0] << " " << e[1] << " " << e[2]
+                  << " order " << order << std::endl;
+        EXPECT_NEAR(order, degree + 1., 0.2);
+      }
 }
 
 

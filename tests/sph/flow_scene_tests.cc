@@ -6,6 +6,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <sphcast/common/input_error.h>
+#include <sphcast/sph/flow_reference_scenes.h>
 #include <sphcast/sph/simulation.h>
 
 using namespace sphcast::sph;
@@ -65,32 +66,14 @@ TEST(FlowScene, HydrostaticColumn2D)
 // only decrease (viscosity, delta-SPH), never grow by more than 0.1 %.
 TEST(FlowScene, ClosedTankEnergyNeverGrows)
 {
-  SceneSettings s;
-  s.dimension        = 2;
-  const double a     = 0.05;
-  s.particle_spacing = a / 20;
-  s.containers.push_back({Box{{0, 0, 0}, {4 * a, 2 * a, 0}}, false});
-  s.fluid_blocks.push_back({Box{{0, 0, 0}, {a, 2 * a, 0}}, 0, {}});
-  Simulation<2> sim(s);
-  const auto    d0 = sim.diagnostics();
-  const double E0 = d0.kinetic_energy + d0.potential_energy + d0.elastic_energy;
-  double       max_growth = 0., max_ke = 0.;
-  while (sim.time() < 0.4)
-    {
-      sim.step();
-      const auto d = sim.diagnostics();
-      max_growth   = std::max(
-        max_growth,
-        (d.kinetic_energy + d.potential_energy + d.elastic_energy - E0) / E0);
-      max_ke = std::max(max_ke, d.kinetic_energy);
-      ASSERT_EQ(d.n_leaked, 0u) << "t = " << sim.time();
-    }
+  const auto f = reference::closed_tank_energy(20, 0.4);
   std::printf("  closed tank: max energy growth %.2e of E0, max KE/E0 %.3f\n",
-              max_growth,
-              max_ke / E0);
+              f.max_growth,
+              f.max_kinetic);
+  ASSERT_EQ(f.max_leaked, 0u);
   // The flow must actually have moved for the test to mean anything.
-  EXPECT_GT(max_ke / E0, 0.05);
-  EXPECT_LT(max_growth, 1e-3);
+  EXPECT_GT(f.max_kinetic, 0.05);
+  EXPECT_LT(f.max_growth, 1e-3);
 }
 
 // Inlet emitting into an open tank with an outlet box: injected = inside +
@@ -210,49 +193,90 @@ TEST(FlowScene, GeometryInputErrors)
 // does not meet the leak and density requirements yet, so this test is
 // disabled rather than weakened: its assertions are the issue's, unchanged.
 // Run it with --gtest_also_run_disabled_tests; issue 3 stays open on it.
+// The scene is sph::reference::jet_into_gap (shared with `sphcast bench`,
+// whose stability suite reports it as FAIL).
 TEST(FlowScene, DISABLED_Jet50MetresPerSecondIntoGap)
 {
-  const double  dp = 1e-3;
-  SceneSettings s;
-  s.dimension        = 2;
-  s.particle_spacing = dp;
-  s.containers.push_back({Box{{0, 0, 0}, {0.06, 0.03, 0}}, false});
-  s.solid_boxes.push_back(Box{{0.03, -0.01, 0}, {0.036, 0.014, 0}});
-  s.solid_boxes.push_back(Box{{0.03, 0.016, 0}, {0.036, 0.04, 0}});
-  s.domain = Box{{-0.01, -0.01, 0}, {0.07, 0.04, 0}};
-  s.outlets.push_back(Box{{0.045, -0.01, 0}, {0.07, 0.04, 0}});
-  Inlet in;
-  in.centre      = {0.0, 0.015, 0};
-  in.direction   = {1, 0, 0};
-  in.radius      = 0.003;
-  in.speed_table = {{0., 50.}};
-  s.inlets.push_back(in);
-  s.materials[0] = FluidMaterial{2400., 1.3e-3};
-  Simulation<2> sim(s);
-  double        max_err  = 0.;
-  std::size_t   max_leak = 0, through_gap = 0;
-  while (sim.time() < 1.5e-3)
-    {
-      sim.step();
-      const auto d = sim.diagnostics();
-      ASSERT_TRUE(std::isfinite(d.kinetic_energy)) << "t = " << sim.time();
-      max_err       = std::max(max_err, d.max_density_error);
-      max_leak      = std::max(max_leak, d.n_leaked);
-      const auto &p = sim.particles();
-      for (std::size_t i = 0; i < p.n_particles(); ++i)
-        if (p.kind[i] == ParticleKind::fluid && p.position[i][0] > 0.036)
-          ++through_gap;
-    }
-  const auto d = sim.diagnostics();
+  const auto f = reference::jet_into_gap(1e-3, 1.5e-3);
   std::printf("  jet: max leaks %zu, max density error %.3f, particle-steps "
               "behind the baffle %zu\n",
-              max_leak,
-              max_err,
-              through_gap);
-  EXPECT_GT(through_gap, 0u);
-  EXPECT_NEAR(d.mass_injected,
-              d.mass_inside + d.mass_removed,
-              1e-12 * d.mass_injected);
-  EXPECT_EQ(max_leak, 0u);
-  EXPECT_LT(max_err, 0.03);
+              f.max_leaked,
+              f.max_density_error,
+              f.through_gap);
+  ASSERT_TRUE(f.finite);
+  EXPECT_GT(f.through_gap, 0u);
+  EXPECT_LT(f.mass_ledger_error, 1e-12);
+  EXPECT_EQ(f.max_leaked, 0u);
+  EXPECT_LT(f.max_density_error, 0.03);
+}
+
+// The symmetric pair loops add each pair to both particles; with several
+// threads every thread adds into its own accumulator and the accumulators
+// are summed in thread order. The result must be bitwise reproducible for a
+// given thread count, and agree with one thread to round-off.
+TEST(FlowScene, PairLoopsReproducibleForAThreadCount)
+{
+  const auto run = [](const unsigned threads) {
+    SceneSettings s = column(20, 0.1, 0.1, 1e-3);
+    s.containers[0] = {Box{{0, 0, 0}, {0.3, 0.15, 0}}, false};
+    s.fluid_blocks[0].box = Box{{0, 0, 0}, {0.1, 0.1, 0}};
+    s.n_threads           = threads;
+    Simulation<2> sim(s);
+    for (int k = 0; k < 60; ++k) // past two reorders
+      sim.step();
+    std::vector<std::pair<std::uint64_t, Vec<2>>> x;
+    const auto &p = sim.particles();
+    for (std::size_t i = 0; i < p.n_particles(); ++i)
+      x.emplace_back(p.id[i], p.position[i]);
+    std::sort(x.begin(), x.end(), [](const auto &a, const auto &b) {
+      return a.first < b.first;
+    });
+    return x;
+  };
+  const auto a = run(2), b = run(2), c = run(1);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), c.size());
+  double max_diff = 0.;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    {
+      EXPECT_EQ(a[k].second[0], b[k].second[0]);
+      EXPECT_EQ(a[k].second[1], b[k].second[1]);
+      max_diff = std::max(max_diff, norm(a[k].second - c[k].second));
+    }
+  // Sums in another order: round-off, amplified over 60 steps, far below
+  // the spacing (5 mm).
+  EXPECT_LT(max_diff, 1e-9);
+}
+
+// Past Flow/End time the melt rests: positions stay bitwise where they were,
+// velocities are zero, and the step is no longer the acoustic one (here the
+// scene's maximum step, since no heat module limits it).
+TEST(FlowScene, FlowEndTimeLeavesTheMeltAtRest)
+{
+  SceneSettings s   = column(20, 0.05, 0.025, 0.5);
+  s.flow_end_time   = 0.02;
+  s.max_time_step   = 1e-3;
+  Simulation<2> sim(s);
+  double        dt_flow = 0.;
+  while (sim.time() < s.flow_end_time)
+    dt_flow = std::max(dt_flow, sim.step());
+  EXPECT_LT(dt_flow, 0.5 * s.max_time_step);
+  EXPECT_GT(sim.diagnostics().max_speed, 0.);
+
+  // The first step at rest builds the cell list once more (and may reorder
+  // the particles in memory); from then on nothing changes.
+  EXPECT_EQ(sim.step(), s.max_time_step);
+  const auto             &p = sim.particles();
+  std::vector<Vec<2>>     x0(p.position.begin(), p.position.end());
+  std::vector<double>     rho0(p.density.begin(), p.density.end());
+  for (int k = 0; k < 20; ++k)
+    EXPECT_EQ(sim.step(), s.max_time_step);
+  EXPECT_EQ(sim.diagnostics().max_speed, 0.);
+  ASSERT_EQ(p.n_particles(), x0.size());
+  std::size_t n_moved = 0;
+  for (std::size_t i = 0; i < x0.size(); ++i)
+    if (!(p.position[i][0] == x0[i][0] && p.position[i][1] == x0[i][1]) ||
+        p.density[i] != rho0[i])
+      ++n_moved;
+  EXPECT_EQ(n_moved, 0u);
 }

@@ -339,15 +339,17 @@ TEST(GeometrySurface, FillFractionAndProbeArrival)
   const double lattice_near = M_PI * 4.;
   const std::size_t   n_probes = s.probes.size();
   std::vector<double> touch(n_probes, NAN), cover(n_probes, NAN);
-  double              last_fill = sim.diagnostics().fill_fraction,
+  // The particle-count measure: its drops are accounted for by particles
+  // above the region (fill_fraction, the covered share, is tested below).
+  double              last_fill = sim.diagnostics().fill_mass_fraction,
          max_drop = 0., max_drop_early = 0.;
   EXPECT_EQ(last_fill, 0.);
   std::size_t n_nan_ok = 0;
   double      unexplained_drop = 0.;
-  while (sim.time() < 0.6 && sim.diagnostics().fill_fraction < 0.95)
+  while (sim.time() < 0.6 && sim.diagnostics().fill_mass_fraction < 0.95)
     {
       sim.step();
-      const double fill = sim.diagnostics().fill_fraction;
+      const double fill = sim.diagnostics().fill_mass_fraction;
       // The region is closed but for its top: it can only lose particles
       // that rose above it (splash), so a drop of the fill fraction is
       // bounded by them. Capacity = particles inside / fill fraction.
@@ -417,6 +419,8 @@ TEST(GeometrySurface, FillFractionAndProbeArrival)
   // is accounted for by particles above its top, to round-off.
   EXPECT_LE(unexplained_drop, 1e-9);
   EXPECT_GE(last_fill, 0.95);
+  // Covered share: at least the particle count's share.
+  EXPECT_GE(sim.diagnostics().fill_fraction, last_fill);
   EXPECT_GT(n_nan_ok, 0u);
   for (std::size_t k = 0; k < n_probes; ++k)
     {
@@ -426,4 +430,107 @@ TEST(GeometrySurface, FillFractionAndProbeArrival)
     }
   // The jet reaches the floor before the pool reaches the corner probe.
   EXPECT_LT(arrival[0], arrival[1]);
+}
+
+// An inlet as wide as the runner it feeds (the HPDC gate of
+// input/hpdc_die_2d.prm): the wall columns beside the inlet buffer are
+// complete, so no melt escapes between the buffer and the runner's walls.
+// (Found by the HPDC case: the first wall column was cut over the buffer's
+// depth, and a particle left through the hole after 3.6 ms.)
+TEST(GeometrySurface, WallsBesideAnInletBufferHaveNoGap)
+{
+  const double  dp = 2e-3;
+  SceneSettings s;
+  s.dimension        = 2;
+  s.particle_spacing = dp;
+  s.sound_speed      = 20.;
+  s.containers.push_back({Box{{0.04, -0.045, 0}, {0.06, 0., 0}}, true});
+  Inlet in;
+  in.centre      = {0.05, -0.045, 0};
+  in.direction   = {0, 1, 0};
+  in.radius      = 0.01;
+  in.speed_table = {{0., 0.5}};
+  s.inlets.push_back(in);
+  Simulation<2> sim(s);
+
+  const auto &p = sim.particles();
+  // Every buffer particle's lateral lattice neighbours are buffer or wall.
+  auto occupied = [&](const double x, const double y) {
+    for (std::size_t j = 0; j < p.n_particles(); ++j)
+      if (std::abs(p.position[j][0] - x) < 1e-3 * dp &&
+          std::abs(p.position[j][1] - y) < 1e-3 * dp)
+        return true;
+    return false;
+  };
+  std::size_t n_buffer = 0, n_holes = 0;
+  for (std::size_t i = 0; i < p.n_particles(); ++i)
+    if (p.kind[i] == ParticleKind::inlet)
+      {
+        ++n_buffer;
+        for (const double side : {-dp, dp})
+          if (!occupied(p.position[i][0] + side, p.position[i][1]))
+            ++n_holes;
+      }
+  EXPECT_GT(n_buffer, 0u);
+  EXPECT_EQ(n_holes, 0u);
+
+  while (sim.time() < 0.02)
+    sim.step();
+  EXPECT_EQ(sim.diagnostics().n_leaked, 0u);
+}
+
+// A cavity filled by an inlet must report itself full: fill_fraction (the
+// share of the region's lattice sites with melt closer than dp) reaches
+// 0.99, although the poured melt takes more room per particle than the
+// lattice (the particle count falls short of the site count by the WCSPH
+// volume error, docs/verification.md). Frozen melt fills the cavity like
+// liquid: freezing half of it changes neither measure.
+TEST(GeometrySurface, InletFilledCavityReachesFullFrozenMeltCounts)
+{
+  const double  dp = 1e-3;
+  SceneSettings s;
+  s.dimension        = 2;
+  s.particle_spacing = dp;
+  s.containers.push_back({Box{{0, 0, 0}, {0.02, 0.05, 0}}, false});
+  Inlet in;
+  in.centre      = {0.01, 0.044, 0};
+  in.direction   = {0, -1, 0};
+  in.radius      = 0.005;
+  in.speed_table = {{0., 0.5}};
+  s.inlets.push_back(in);
+  // The lower 30 mm, through the walls (see FillFractionAndProbeArrival).
+  s.fill_region = Box{{-dp, -dp, 0}, {0.02 + dp, 0.03, 0}};
+  Simulation<2> sim(s);
+  std::size_t   max_leaked = 0;
+  while (sim.time() < 0.5 && sim.diagnostics().fill_fraction < 0.99)
+    {
+      sim.step();
+      max_leaked = std::max(max_leaked, sim.diagnostics().n_leaked);
+    }
+  const Diagnostics full = sim.diagnostics();
+  std::printf("  full at t = %.4f s: fill fraction %.4f, particle count "
+              "over sites %.4f\n",
+              sim.time(),
+              full.fill_fraction,
+              full.fill_mass_fraction);
+  EXPECT_GE(full.fill_fraction, 0.99);
+  EXPECT_LE(full.fill_fraction, 1.);
+  EXPECT_GE(full.fill_fraction, full.fill_mass_fraction);
+  EXPECT_EQ(max_leaked, 0u);
+
+  // Freeze the lower half of the melt in place.
+  auto       &p        = sim.particles();
+  std::size_t n_frozen = 0;
+  for (std::size_t i = 0; i < p.n_particles(); ++i)
+    if (p.kind[i] == ParticleKind::fluid && p.position[i][1] < 0.015)
+      {
+        p.kind[i]     = ParticleKind::frozen;
+        p.velocity[i] = Vec<2>();
+        ++n_frozen;
+      }
+  ASSERT_GT(n_frozen, 100u);
+  const Diagnostics frozen = sim.diagnostics();
+  EXPECT_EQ(frozen.fill_fraction, full.fill_fraction);
+  EXPECT_EQ(frozen.fill_mass_fraction, full.fill_mass_fraction);
+  EXPECT_EQ(frozen.mass_inside, full.mass_inside);
 }

@@ -14,60 +14,8 @@
 using namespace sphcast::sph;
 using namespace sphcast::sph::heat_test;
 
-namespace
-{
-  MeltProperties
-  constant_material(const double rho, const double k, const double c)
-  {
-    MeltProperties m;
-    m.name          = "constant";
-    m.density       = rho;
-    m.conductivity  = ThermalPropertyTable(k);
-    m.specific_heat = ThermalPropertyTable(c);
-    return m;
-  }
-
-  HeatSettings
-  slab_settings(const double T0, const double T_w)
-  {
-    HeatSettings s;
-    s.enabled             = true;
-    s.initial_temperature = T0;
-    s.melt                = constant_material(2500., 100., 1000.);
-    s.wall.type           = ThermalWallType::fixed_temperature;
-    s.wall.temperature    = T_w;
-    return s;
-  }
-
-  /// Max and L2 error of theta in a slab strip of @p n particles across at
-  /// alpha t/l^2 = @p fo.
-  std::pair<double, double>
-  slab_error(const unsigned int n, const double fo)
-  {
-    const double       T0 = 400., T_w = 300., l = 0.1;
-    Strip<2>           strip(l, n, 2500.);
-    const HeatSettings s = slab_settings(T0, T_w);
-    ThermalSolver<2>   solver(s, strip.h);
-    solver.initialise(strip.particles);
-    const double alpha = 100. / (2500. * 1000.);
-    run_to(solver, strip.particles, strip.cells, fo * l * l / alpha);
-    double       e_max = 0., e2 = 0.;
-    unsigned int count = 0;
-    for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
-      if (strip.particles.kind[i] == ParticleKind::fluid)
-        {
-          const double x = strip.particles.position[i][0];
-          const double theta =
-            (strip.particles.temperature[i] - T_w) / (T0 - T_w);
-          const double e =
-            std::abs(theta - slab_theta(x, solver.time(), alpha, l));
-          e_max = std::max(e_max, e);
-          e2 += e * e;
-          ++count;
-        }
-    return {e_max, std::sqrt(e2 / count)};
-  }
-} // namespace
+// constant_material, slab_settings and slab_error are in
+// sph/heat_reference_scenes.h (shared with `sphcast bench`).
 
 
 

@@ -122,3 +122,99 @@ TEST(CellList, PointQueriesAndPermutation)
   tiny.set_periodicity(0, 0., 0.2);
   EXPECT_THROW(tiny.build(x, radius), std::invalid_argument);
 }
+
+// Groups (fluid / boundary in Simulation): each group is one range of the
+// sorted order; a group query returns exactly the brute-force neighbours of
+// that group, and the "later" query visits every pair of a group exactly
+// once, also across a periodic direction (the symmetric pair loops).
+template <int dim>
+void
+check_groups_and_pairs(const std::array<bool, dim> &periodic)
+{
+  const double  L = 1.0, radius = 0.09;
+  auto          x = random_points<dim>(dim == 3 ? 2500 : 1500, L, 11 + dim);
+  CellList<dim> cells;
+  for (int d = 0; d < dim; ++d)
+    if (periodic[d])
+      cells.set_periodicity(d, -0.2 * L, L);
+  const auto group_of = [](const std::size_t i) {
+    return (i % 3 == 0) ? 1u : 0u;
+  };
+  cells.build(x, radius, 2, group_of);
+  ASSERT_EQ(cells.n_groups(), 2u);
+  const auto &sorted = cells.sorted_indices();
+  for (unsigned g = 0; g < 2; ++g)
+    {
+      const auto range = cells.group_range(g);
+      for (std::size_t k = range.first; k < range.second; ++k)
+        ASSERT_EQ(group_of(sorted[k]), g);
+    }
+  EXPECT_EQ(cells.group_range(0).second, cells.group_range(1).first);
+  EXPECT_EQ(cells.group_range(1).second, x.size());
+
+  const auto min_image = [&](std::size_t i, std::size_t j) {
+    Vec<dim> r = x[i] - x[j];
+    for (int k = 0; k < dim; ++k)
+      if (periodic[k])
+        r[k] -= 1.2 * L * std::round(r[k] / (1.2 * L));
+    return r;
+  };
+  // Pairs of group 0, each once, against brute force.
+  std::set<std::pair<std::size_t, std::size_t>> found, brute;
+  const auto                                    range = cells.group_range(0);
+  for (std::size_t k = range.first; k < range.second; ++k)
+    cells.for_each_later_neighbour(
+      k, x, radius, [&](std::size_t j, const Vec<dim> &r, double d) {
+        const std::size_t i = sorted[k];
+        EXPECT_EQ(group_of(j), 0u);
+        EXPECT_NEAR(norm(min_image(i, j) - r), 0., 1e-14);
+        EXPECT_LT(d, radius);
+        EXPECT_TRUE(found.insert({std::min(i, j), std::max(i, j)}).second)
+          << "pair visited twice";
+      });
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j)
+      if (group_of(i) == 0 && group_of(j) == 0 &&
+          norm(min_image(i, j)) < radius)
+        brute.insert({i, j});
+  EXPECT_EQ(found, brute);
+  EXPECT_GT(brute.size(), x.size() / 2);
+
+  // One group's neighbours, and all groups together.
+  for (std::size_t i = 0; i < x.size(); i += 7)
+    {
+      std::set<std::size_t> in_group1, all;
+      cells.for_each_neighbour_in_group(
+        i, 1, x, radius, [&](std::size_t j, const Vec<dim> &, double) {
+          in_group1.insert(j);
+        });
+      cells.for_each_neighbour(i,
+                               x,
+                               radius,
+                               [&](std::size_t j, const Vec<dim> &, double) {
+                                 all.insert(j);
+                               });
+      std::set<std::size_t> b1, ball;
+      for (std::size_t j = 0; j < x.size(); ++j)
+        if (j != i && norm(min_image(i, j)) < radius)
+          {
+            ball.insert(j);
+            if (group_of(j) == 1)
+              b1.insert(j);
+          }
+      EXPECT_EQ(in_group1, b1);
+      EXPECT_EQ(all, ball);
+    }
+}
+
+TEST(CellList, GroupsAndEachPairOnce2D)
+{
+  check_groups_and_pairs<2>({false, false});
+  check_groups_and_pairs<2>({true, false});
+}
+
+TEST(CellList, GroupsAndEachPairOnce3D)
+{
+  check_groups_and_pairs<3>({false, false, false});
+  check_groups_and_pairs<3>({true, true, false});
+}

@@ -93,42 +93,20 @@ TEST(SolidificationHardCases, CopperChillAgainstA356)
 {
   // A356 at 680 °C against a copper chill (k = 390 W/mK) at 25 °C, two
   // conducting SPH materials, insulated outside. Sharp, stiff, fast:
-  // solidification at the chill face within the first steps.
-  const double L = 0.04;
-  Strip<2>     strip(L, 40, 2400., 8, 3, 0.5 * L, 8900.);
-  HeatSettings s = a356_settings(SolidFractionModel::lever_rule);
-  s.wall.type    = ThermalWallType::adiabatic;
-  ThermalSolver<2> solver(s, strip.h);
-  solver.set_material(
-    2, EnthalpyModel(MeltProperties::from_library("CopperChill")));
-  solver.initialise(strip.particles);
-  auto &p = strip.particles;
-  for (std::size_t i = 0; i < p.n_particles(); ++i)
-    if (p.material[i] == 2)
-      solver.set_temperature(p, i, 25. + C);
-  solver.restart_ledger(p);
-  double T_lo = 1e300, T_hi = -1e300;
-  run_to(solver, p, strip.cells, 3.0, [&]() {
-    for (std::size_t i = 0; i < p.n_particles(); ++i)
-      if (p.kind[i] != ParticleKind::wall)
-        T_lo = std::min(T_lo, p.temperature[i]),
-        T_hi = std::max(T_hi, p.temperature[i]);
-  });
-  expect_sane(p);
+  // solidification at the chill face within the first steps. The scene is
+  // sph::reference::copper_chill_against_a356 (shared with `sphcast bench`).
+  const auto f = copper_chill_against_a356(3.0);
+  ASSERT_TRUE(f.sane);
   // Maximum principle: nothing leaves the initial range by more than 0.5 K.
-  EXPECT_GT(T_lo, 25. + C - 0.5);
-  EXPECT_LT(T_hi, 680. + C + 0.5);
-  EXPECT_LT(std::abs(solver.ledger().relative_imbalance()), 1e-12);
+  EXPECT_GT(f.T_lo, 25. + C - 0.5);
+  EXPECT_LT(f.T_hi, 680. + C + 0.5);
+  EXPECT_LT(std::abs(f.ledger), 1e-12);
   // The melt next to the chill has frozen.
-  double f_near = 0.;
-  for (std::size_t i = 0; i < p.n_particles(); ++i)
-    if (p.material[i] == 0 && p.position[i][0] > 0.5 * L - strip.dp)
-      f_near = std::max(f_near, p.solid_fraction[i]);
-  EXPECT_EQ(f_near, 1.);
+  EXPECT_EQ(f.f_near, 1.);
   std::printf("copper chill: T range [%.2f, %.2f] K, mean f_s %.3f\n",
-              T_lo,
-              T_hi,
-              solver.mean_solid_fraction(p));
+              f.T_lo,
+              f.T_hi,
+              f.mean_solid_fraction);
 }
 
 
@@ -137,48 +115,20 @@ TEST(SolidificationHardCases, OneKelvinFreezingRangeDoesNotOscillate)
 {
   // Alloy with T_l - T_s = 1 K, cooled from one side. The exact
   // temperature of every point falls monotonically in time; the enthalpy
-  // method must not overshoot by more than 0.5 K.
+  // method must not overshoot by more than 0.5 K. The scene is
+  // sph::reference::narrow_freezing_range (shared with `sphcast bench`).
   for (const auto model :
        {SolidFractionModel::lever_rule, SolidFractionModel::scheil})
     {
-      Strip<2>     strip(0.05, 40, 2400.);
-      HeatSettings s                        = a356_settings(model);
-      s.solidification.solidus_temperature  = 600. + C;
-      s.solidification.liquidus_temperature = 601. + C;
-      s.initial_temperature                 = 640. + C;
-      // Properties of the alloy consistent with its 1 K range: liquid
-      // above 601 °C, solid below 600 °C (A356 values).
-      s.melt.conductivity =
-        ThermalPropertyTable({600. + C, 601. + C}, {167., 90.});
-      s.melt.specific_heat =
-        ThermalPropertyTable({600. + C, 601. + C}, {963., 1100.});
-      s.wall.type        = ThermalWallType::fixed_temperature;
-      s.wall.temperature = 300. + C;
-      auto &p            = strip.particles;
-      for (std::size_t i = 0; i < p.n_particles(); ++i)
-        if (p.position[i][0] > 0.05)
-          p.material[i] = 3; // far end adiabatic
-      ThermalSolver<2> solver(s, strip.h);
-      solver.set_wall_type(3, ThermalWallType::adiabatic, 0.);
-      solver.initialise(p);
-      std::vector<double> T_min(p.temperature);
-      double              overshoot = 0.;
-      run_to(solver, p, strip.cells, 20.0, [&]() {
-        for (std::size_t i = 0; i < p.n_particles(); ++i)
-          {
-            T_min[i] = std::min(T_min[i], p.temperature[i]);
-            ASSERT_TRUE(std::isfinite(p.temperature[i]));
-            ASSERT_GE(p.solid_fraction[i], 0.);
-            ASSERT_LE(p.solid_fraction[i], 1.);
-          }
-      });
+      const auto f = narrow_freezing_range(model, 20.0);
       std::printf(
         "1 K freezing range (%s): largest rise %.3e K, mean f_s %.3f\n",
         model == SolidFractionModel::scheil ? "Scheil" : "lever",
-        overshoot,
-        solver.mean_solid_fraction(p));
-      EXPECT_LT(overshoot, 0.5);
-      EXPECT_GT(solver.mean_solid_fraction(p), 0.1);
+        f.overshoot,
+        f.mean_solid_fraction);
+      ASSERT_TRUE(f.sane);
+      EXPECT_LT(f.overshoot, 0.5);
+      EXPECT_GT(f.mean_solid_fraction, 0.1);
     }
 }
 

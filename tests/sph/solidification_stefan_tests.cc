@@ -14,78 +14,8 @@ namespace
 {
   constexpr double rho = 2500., c = 1000., T_m = 933.47;
 
-  /// Pure metal with k_s below and k_l above the melting point.
-  MeltProperties
-  pure_metal(const double k_s, const double k_l)
-  {
-    MeltProperties m;
-    m.name          = "pure";
-    m.density       = rho;
-    m.conductivity  = ThermalPropertyTable({T_m, T_m}, {k_s, k_l});
-    m.specific_heat = ThermalPropertyTable(c);
-    return m;
-  }
-
-  HeatSettings
-  stefan_settings(const double L,
-                  const double T_w,
-                  const double T0,
-                  const double k_s,
-                  const double k_l)
-  {
-    HeatSettings s;
-    s.enabled                             = true;
-    s.initial_temperature                 = T0;
-    s.melt                                = pure_metal(k_s, k_l);
-    s.wall.type                           = ThermalWallType::fixed_temperature;
-    s.wall.temperature                    = T_w;
-    s.solidification.enabled              = true;
-    s.solidification.solidus_temperature  = T_m;
-    s.solidification.liquidus_temperature = T_m;
-    s.solidification.latent_heat          = L;
-    s.solidification.freeze_at_coherency  = false;
-    return s;
-  }
-
-  /// Solid thickness sum V f_s / width [m] of a strip.
-  double
-  solid_thickness(const Strip<2> &strip, const unsigned int n_y)
-  {
-    double v = 0.;
-    for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
-      if (strip.particles.kind[i] != ParticleKind::wall)
-        v += strip.particles.mass[i] / strip.particles.density[i] *
-             strip.particles.solid_fraction[i];
-    return v / (n_y * strip.dp);
-  }
-
-  /// Relative front error of the one-phase Stefan problem at s = 0.25 l
-  /// and 0.5 l, n particles across l = 0.1 m.
-  std::pair<double, double>
-  stefan_error(const double St, const unsigned int n)
-  {
-    const double l = 0.1, T_w = T_m - 100., k = 100.;
-    const double L = c * (T_m - T_w) / St, alpha = k / (rho * c);
-    const double lambda = stefan_lambda(St);
-    Strip<2>     strip(l, n, rho);
-    // The far end (x > l) is adiabatic: the liquid at T_m carries no heat.
-    for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
-      if (strip.particles.position[i][0] > l)
-        strip.particles.material[i] = 3;
-    ThermalSolver<2> solver(stefan_settings(L, T_w, T_m, k, k), strip.h);
-    solver.set_wall_type(3, ThermalWallType::adiabatic, 0.);
-    solver.initialise(strip.particles);
-    double       errors[2];
-    const double fractions[2] = {0.25, 0.5};
-    for (int q = 0; q < 2; ++q)
-      {
-        const double s_exact = fractions[q] * l;
-        const double t       = std::pow(s_exact / (2. * lambda), 2) / alpha;
-        run_to(solver, strip.particles, strip.cells, t);
-        errors[q] = solid_thickness(strip, 8) / s_exact - 1.;
-      }
-    return {errors[0], errors[1]};
-  }
+  // pure_metal, stefan_settings, solid_thickness and stefan_error are in
+  // sph/heat_reference_scenes.h (shared with `sphcast bench`).
 } // namespace
 
 

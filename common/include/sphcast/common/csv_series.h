@@ -39,6 +39,21 @@ namespace sphcast
       return file;
     }
 
+    /// Every row so far (a checkpoint stores them).
+    const std::vector<std::vector<double>> &
+    all_rows() const
+    {
+      return rows;
+    }
+
+    /// Replace the rows (restart: the rows up to the checkpoint, so those a
+    /// killed run wrote after it vanish at the next flush()).
+    void
+    restore_rows(std::vector<std::vector<double>> restored)
+    {
+      rows = std::move(restored);
+    }
+
   private:
     std::string                      file;
     std::vector<std::string>         columns;

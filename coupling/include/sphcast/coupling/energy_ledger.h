@@ -1,6 +1,8 @@
 #ifndef sphcast_coupling_energy_ledger_h
 #define sphcast_coupling_energy_ledger_h
 
+#include <sphcast/common/state_archive.h>
+#include <string>
 #include <vector>
 
 namespace sphcast
@@ -146,6 +148,14 @@ namespace sphcast
       {
         return steps;
       }
+
+      /// Store every total and extreme under @p prefix (ends in '/').
+      void
+      save_state(StateArchive &archive, const std::string &prefix) const;
+
+      /// Restore what save_state() stored under @p prefix.
+      void
+      load_state(const StateArchive &archive, const std::string &prefix);
 
     private:
       double       melt_start = 0., mould_start = 0.;

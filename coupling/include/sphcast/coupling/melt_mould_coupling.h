@@ -2,7 +2,6 @@
 #define sphcast_coupling_melt_mould_coupling_h
 
 #include <array>
-#include <map>
 #include <memory>
 #include <sphcast/coupling/energy_ledger.h>
 #include <sphcast/coupling/mould_wall_exchange.h>
@@ -30,8 +29,10 @@ namespace sphcast
        * with Aitken-accelerated relaxation on the mould temperatures the
        * melt sees, until they equal the mould's temperatures at t^{n+1}
        * that the melt's own heat produces. For stiff interfaces (high
-       * IHTC, chills). Trial passes run on copies of the thermal state
-       * (thermal-only scenes at rest) and on a second mould solver.
+       * IHTC, chills). Each iteration goes back to an in-memory snapshot
+       * (StateArchive) of the simulation, its modules, the mould and the
+       * coupling taken at t^n and redoes the K SPH sub-steps (flow,
+       * inflow, outflow, solidification included) and the FEM step.
        */
       implicit_fixed_point
     };
@@ -112,12 +113,10 @@ namespace sphcast
        * settings.other_wall_material and given the heat settings' wall type,
        * so that they act as the thermal walls the input asks for.
        *
-       * The implicit scheme needs @p mould_settings (the settings @p mould
-       * was built from), for a second solver that runs the trial passes,
-       * and a scene at rest (flow disabled, no inlets or outlets): the SPH
-       * trial passes run on copies of the particles and the thermal solver.
-       * The mould's boundary conditions must not depend on time (the trial
-       * solver's clock runs ahead). std::invalid_argument otherwise.
+       * The implicit scheme rolls the mould back to a snapshot, which
+       * needs a fixed mould mesh: given @p mould_settings (the settings
+       * @p mould was built from), adaptive refinement is refused here with
+       * std::invalid_argument, else by the first snapshot.
        */
       MeltMouldCoupling(sph::Simulation<dim>                        &simulation,
                         std::shared_ptr<sph::HeatPhysicsModule<dim>> thermal,
@@ -186,8 +185,8 @@ namespace sphcast
         return heat_by_point;
       }
 
-      /// Implicit scheme: fixed-point iterations (trial passes) of the last
-      /// coupling step; 0 for the explicit scheme.
+      /// Implicit scheme: fixed-point iterations (passes from the snapshot)
+      /// of the last coupling step; 0 for the explicit scheme.
       unsigned int
       last_iterations() const
       {
@@ -210,12 +209,46 @@ namespace sphcast
         return last_fixed_point_residual;
       }
 
+      /// Implicit scheme: fixed-point iterations summed over all coupling
+      /// steps.
+      unsigned long
+      total_iterations() const
+      {
+        return total_iteration_count;
+      }
+
+      /// Implicit scheme: the most iterations any coupling step took.
+      unsigned int
+      max_iterations_per_step() const
+      {
+        return max_iteration_count;
+      }
+
       /// The exchange module.
       const MouldWallExchange<dim> &
       exchange() const
       {
         return *exchange_module;
       }
+
+      /**
+       * Store the coupling's own state under "coupling/...": the energy
+       * ledger, the interface heat totals (overall and per interface point),
+       * the last heat rate and the implicit scheme's iteration statistics.
+       * The simulation (sph::Simulation::save_state(), which includes the
+       * exchange module) and the mould (fem::MouldSolver::save_state()) are
+       * saved by their owners; a checkpoint holds all three.
+       */
+      void
+      save_state(StateArchive &archive) const;
+
+      /**
+       * Restore what save_state() stored, into a coupling constructed like
+       * the one that saved (same scene, mould and settings); restore the
+       * simulation and the mould too.
+       */
+      void
+      load_state(const StateArchive &archive);
 
     private:
       sph::Simulation<dim>                        &sim;
@@ -247,16 +280,11 @@ namespace sphcast
       std::size_t         n_other_walls = 0;
 
       // --- implicit scheme ---
-      /// The second mould solver of the trial passes.
-      std::unique_ptr<fem::MouldSolver<dim>> trial_mould;
-      /// Support points of the mould's finite element (sampled on the real
-      /// mould after the wall samples, to copy its state to trial_mould).
-      std::vector<std::array<double, dim>> node_points;
-      /// Index of each support point in node_points.
-      std::map<std::array<double, dim>, std::size_t> node_index;
-      unsigned int                                   last_iteration_count = 0;
-      unsigned int                                   unconverged_steps    = 0;
-      double last_fixed_point_residual                                    = 0.;
+      unsigned int  last_iteration_count      = 0;
+      unsigned int  unconverged_steps         = 0;
+      double        last_fixed_point_residual = 0.;
+      unsigned long total_iteration_count     = 0;
+      unsigned int  max_iteration_count       = 0;
 
       /// Push mould temperatures @p T and conductivities @p k (one per wall
       /// sample) to the mould wall particles of @p p.
@@ -268,27 +296,18 @@ namespace sphcast
       /// the particles @p p.
       std::vector<double>
       collect_interface_heat(const sph::Particles<dim> &p) const;
-      /// Sample the real mould: temperatures and conductivities at the wall
-      /// samples, and (implicit) the temperatures at node_points.
-      void
-      sample_mould(std::vector<double> &T,
-                   std::vector<double> &k,
-                   std::vector<double> &T_nodes) const;
-      /// The coupling step proper with the melt seeing @p T_seen [K].
+      /// The coupling step proper with the melt seeing @p T_seen [K]
+      /// (conductivities @p k_seen [W/(m K)]): K SPH sub-steps, the heat
+      /// into the mould, one FEM step, the ledger.
       double
       advance_with(const std::vector<double> &T_seen,
                    const std::vector<double> &k_seen);
-      /**
-       * Implicit: K SPH sub-steps on copies of the particles and the
-       * thermal solver with the melt seeing @p T_seen (conductivities
-       * @p k_seen), the heat into the
-       * trial mould restarted from @p T_nodes, one FEM step; returns the
-       * trial mould's temperatures at the wall samples [K].
-       */
-      std::vector<double>
-      trial_pass(const std::vector<double> &T_seen,
-                 const std::vector<double> &k_seen,
-                 const std::vector<double> &T_nodes);
+      /// Implicit: simulation, mould and coupling into @p snapshot.
+      void
+      save_snapshot(StateArchive &snapshot) const;
+      /// Implicit: back to @p snapshot.
+      void
+      load_snapshot(const StateArchive &snapshot);
     };
   } // namespace coupling
 } // namespace sphcast

@@ -127,6 +127,17 @@ namespace sphcast
         return last_rate;
       }
 
+      /// The per-particle arrays (conductivity and normals the melt sees,
+      /// rates, accumulated heat) and the last heat rate.
+      void
+      save_state(StateArchive      &archive,
+                 const std::string &prefix) const override;
+
+      /// Restore what save_state() stored.
+      void
+      load_state(const StateArchive &archive,
+                 const std::string  &prefix) override;
+
     private:
       std::shared_ptr<const sph::HeatPhysicsModule<dim>> thermal;
       std::uint8_t                                       mould_material;

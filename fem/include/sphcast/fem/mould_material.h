@@ -39,6 +39,18 @@ namespace sphcast
         return specific_heat.integral(energy_reference_temperature, T);
       }
 
+      /**
+       * Change of specific energy from @p T_from to @p T_to, e(T_to) -
+       * e(T_from) [J/kg], computed as one integral of c_p over the short
+       * interval rather than as the difference of two energies of the size
+       * of the whole content (which would lose the digits of a small step).
+       */
+      double
+      specific_energy_change(const double T_from, const double T_to) const
+      {
+        return specific_heat.integral(T_from, T_to);
+      }
+
       /// Whether k and c_p are constant (the heat equation is then linear).
       bool
       is_linear() const

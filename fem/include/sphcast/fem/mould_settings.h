@@ -71,6 +71,21 @@ namespace sphcast
       arkode
     };
 
+    /// How the heat-capacity (mass) term of the semi-discrete heat equation
+    /// is integrated.
+    enum class MassMatrix
+    {
+      /**
+       * Nodal (Gauss-Lobatto, for Q1 the vertex) quadrature, whose points
+       * are the support points of FE_Q: the capacity matrix is diagonal with
+       * positive entries, so a sudden surface load cannot pull a node below
+       * its neighbours' temperatures (no undershoot on coarse Q1 cells).
+       */
+      lumped,
+      /// Gauss quadrature of degree 2p+1: the consistent (full) matrix.
+      consistent
+    };
+
     /**
      * One phase of a die-casting cycle: for @p duration the cavity surface
      * exchanges heat with @p temperature through @p heat_transfer_coefficient
@@ -141,8 +156,12 @@ namespace sphcast
       double initial_temperature = 293.15;
 
       // --- discretisation and solvers ---
-      /// Polynomial degree of the Lagrange elements (1 or 2).
+      /// Polynomial degree of the Lagrange elements (1 to 3).
       unsigned int fe_degree = 1;
+      /// Heat-capacity matrix: lumped (nodal quadrature, the default) or
+      /// consistent. Applies to the capacity term, the energy e(T) of the
+      /// theta scheme and stored_energy() alike.
+      MassMatrix mass_matrix = MassMatrix::lumped;
       /// Time scheme.
       TimeScheme time_scheme = TimeScheme::theta;
       /// Theta: 1 backward Euler, 0.5 Crank-Nicolson.

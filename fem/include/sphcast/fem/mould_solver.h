@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <mpi.h>
+#include <sphcast/common/state_archive.h>
 #include <sphcast/fem/mould_settings.h>
 #include <string>
 #include <vector>
@@ -22,7 +23,10 @@ namespace sphcast
      * of c_p), rho (e(T^{n+1}) - e(T^n))/dt = div(k grad T^theta), and
      * iterated to convergence each step, so that the change of stored energy
      * equals the heat that crossed the boundary to solver tolerance even with
-     * temperature-dependent c_p.
+     * temperature-dependent c_p. The capacity term, e(T) and the stored
+     * energy share one quadrature: by default nodal Gauss-Lobatto points
+     * (a lumped, diagonal capacity matrix, which does not undershoot next to
+     * a sudden surface load), or Gauss points (MouldSettings::mass_matrix).
      *
      * All members are collective over the communicator.
      */
@@ -71,6 +75,18 @@ namespace sphcast
        */
       double
       stored_energy() const;
+
+      /**
+       * Change of the stored energy in the last advance() [J] (per metre
+       * depth in 2D), summed directly as the integral of rho (e(T^{n+1}) -
+       * e(T^n)), each point's change integrated over its own interval: a sum
+       * of small differences, not the difference of two stored_energy()
+       * values of the size of the whole content, so that a per-step ledger
+       * keeps its digits when little heat flows (first contact). Excludes
+       * refinement_energy_change(); 0 before the first step.
+       */
+      double
+      last_stored_energy_change() const;
 
       /**
        * Heat that entered through all boundaries since t = 0 [J] (per metre
@@ -189,6 +205,32 @@ namespace sphcast
       /// L2 norm of T_h - @p exact over the mould [K m^(dim/2)].
       double
       l2_error(const std::function<double(const Point &)> &exact) const;
+
+      // --- checkpoint and restart ---
+
+      /**
+       * Store the solver's state under "fem/...": the temperature at every
+       * degree of freedom in global numbering ("fem/temperature" [K],
+       * gathered from all ranks, so every rank's archive holds it all), the
+       * clock and step count, the heat accumulators behind
+       * boundary_heat_inflow(), source_heat() and
+       * refinement_energy_change(), a pending interface heat, and the die
+       * cycling phase (a function of the clock). Collective. Needs a fixed
+       * mesh (no adaptive refinement: the archive holds no mesh).
+       */
+      void
+      save_state(StateArchive &archive) const;
+
+      /**
+       * Restore what save_state() stored, into a solver built from the
+       * same settings on as many ranks. The theta scheme then continues
+       * bitwise (its matrix and preconditioner are rebuilt from the same
+       * data); ARKODE restarts its integrator, as it does after every
+       * coupling step anyway. Collective; throws sphcast::InputError-free
+       * std::runtime_error for a state of another mould.
+       */
+      void
+      load_state(const StateArchive &archive);
 
     private:
       class Impl;

@@ -49,7 +49,11 @@ namespace sphcast
       double
       slope(const double x) const;
 
-      /// The exact integral of the function from @p a to @p b.
+      /**
+       * The exact integral of the function from @p a to @p b. Within one
+       * piece of the table it is the trapezoid of the two values, so that a
+       * short interval keeps its relative precision.
+       */
       double
       integral(const double a, const double b) const;
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <sphcast/common/state_archive.h>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -121,6 +123,14 @@ namespace sphcast
       {
         return t_feed;
       }
+
+      /// Store the records and the history under @p prefix (ends in '/').
+      void
+      save_state(StateArchive &archive, const std::string &prefix) const;
+
+      /// Restore what save_state() stored under @p prefix.
+      void
+      load_state(const StateArchive &archive, const std::string &prefix);
 
     private:
       double                                 t_feed;

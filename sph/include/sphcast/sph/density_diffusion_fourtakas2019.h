@@ -57,6 +57,22 @@ namespace sphcast
            const double    V_j,
            const double    F) const
       {
+        return flux(rho_i, rho_j, r_ij, r2, F) * V_j;
+      }
+
+      /**
+       * The pair's flux psi_ij·grad_i W_ij times delta h c0 [kg/(m^5 s)]:
+       * i gains `flux V_j`, j gains `-flux V_i` (the mean-density sound
+       * speed and the antisymmetric rho^H keep it antisymmetric), so a
+       * symmetric pair loop evaluates it once.
+       */
+      double
+      flux(const double    rho_i,
+           const double    rho_j,
+           const Vec<dim> &r_ij,
+           const double    r2,
+           const double    F) const
+      {
         const double s  = 0.5 * (rho_i + rho_j) * inv_rho0_;
         double       c2 = 1.; // (c/c0)^2
         if (gamma_minus_1_ == 6.)
@@ -66,9 +82,12 @@ namespace sphcast
           }
         else
           c2 = std::pow(s, gamma_minus_1_);
-        const double rho_h_ji = -dot(hydrostatic_, r_ij) / c2;
-        return -coefficient_ * ((rho_j - rho_i) - rho_h_ji) * r2 * F /
-               (r2 + eta2_) * V_j;
+        // ((rho_j - rho_i) - rho^H_ji) with rho^H_ji = -rho0 g·r_ij/c^2,
+        // over a common denominator: one division per pair, the hot loop's
+        // bottleneck.
+        return -coefficient_ *
+               ((rho_j - rho_i) * c2 + dot(hydrostatic_, r_ij)) * r2 * F /
+               (c2 * (r2 + eta2_));
       }
 
     private:

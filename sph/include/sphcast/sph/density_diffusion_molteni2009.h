@@ -36,15 +36,27 @@ namespace sphcast
 
       /// Contribution of j to drho_i/dt [kg/(m^3 s)].
       double
-      rate(const double rho_i,
+      rate(const double    rho_i,
+           const double    rho_j,
+           const Vec<dim> &r_ij,
+           const double    r2,
+           const double    V_j,
+           const double    F) const
+      {
+        return flux(rho_i, rho_j, r_ij, r2, F) * V_j;
+      }
+
+      /// The pair's flux [kg/(m^5 s)]: i gains `flux V_j`, j gains
+      /// `-flux V_i` (antisymmetric), for a symmetric pair loop.
+      double
+      flux(const double rho_i,
            const double rho_j,
            const Vec<dim> &,
            const double r2,
-           const double V_j,
            const double F) const
       {
         // r_ji·grad_i W_ij = -r2 F
-        return -coefficient_ * (rho_j - rho_i) * r2 * F / (r2 + eta2_) * V_j;
+        return -coefficient_ * (rho_j - rho_i) * r2 * F / (r2 + eta2_);
       }
 
     private:

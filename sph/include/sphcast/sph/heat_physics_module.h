@@ -55,6 +55,16 @@ namespace sphcast
       void
       added(StepContext<dim> &ctx, std::size_t begin, std::size_t end) override;
 
+      /// The solver's ledger, outputs and clock, and the energy cache.
+      void
+      save_state(StateArchive      &archive,
+                 const std::string &prefix) const override;
+
+      /// Restore what save_state() stored.
+      void
+      load_state(const StateArchive &archive,
+                 const std::string  &prefix) override;
+
       /// The solver (after initialise()).
       const ThermalSolver<dim> &
       solver() const

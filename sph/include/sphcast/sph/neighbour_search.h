@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <sphcast/sph/vec.h>
+#include <utility>
 #include <vector>
 
 namespace sphcast
@@ -25,9 +26,17 @@ namespace sphcast
      * range. Directions can be periodic (minimum-image distances), which the
      * Poiseuille and Couette cases need.
      *
+     * Points can be split into groups (build() with a group function): the
+     * sort key is (group, cell), so each group is one contiguous range of
+     * sorted_indices() in cell order, and a query can visit one group only.
+     * Simulation puts the fluid in group 0 and the boundary particles in
+     * group 1: the fluid loops then need no test of the neighbour's kind,
+     * and a wall particle's extrapolation scans fluid cells only (most wall
+     * particles have none near them).
+     *
      * Queries are const and touch no shared state, so any number of threads
      * may call for_each_neighbour() at once. Neighbours are visited in a fixed
-     * order (cell, then index), which makes sums reproducible.
+     * order (group, cell, then index), which makes sums reproducible.
      */
     template <int dim>
     class CellList
@@ -63,6 +72,53 @@ namespace sphcast
       build(const std::vector<Vec<dim>> &x, double cell_size);
 
       /**
+       * As build(x, cell_size), with point i in group `group_of(i)`, a value
+       * in [0, @p n_groups).
+       */
+      template <class GroupOf>
+      void
+      build(const std::vector<Vec<dim>> &x,
+            const double                 cell_size,
+            const unsigned int           n_groups,
+            const GroupOf               &group_of)
+      {
+        const std::size_t total = make_grid(x, cell_size);
+        groups                  = n_groups;
+        cells_per_group         = total;
+        cell_start.assign(n_groups * total + 1, 0);
+        cell_of_point.resize(x.size());
+        for (std::size_t i = 0; i < x.size(); ++i)
+          {
+            const std::size_t g = group_of(i);
+            assert(g < n_groups);
+            const std::size_t c = g * total + cell_index(x[i]);
+            cell_of_point[i]    = static_cast<std::uint32_t>(c);
+            ++cell_start[c + 1];
+          }
+        finish_sort();
+      }
+
+      /// Number of groups of the last build().
+      unsigned int
+      n_groups() const
+      {
+        return groups;
+      }
+
+      /**
+       * Positions [first, second) in sorted_indices() of group @p g: its
+       * points in cell order.
+       */
+      std::pair<std::size_t, std::size_t>
+      group_range(const unsigned int g) const
+      {
+        if (g >= groups || sorted.empty())
+          return {0, 0};
+        return {cell_start[g * cells_per_group],
+                cell_start[(g + 1) * cells_per_group]};
+      }
+
+      /**
        * Call `f(j, r_ij, |r_ij|)` for every `j != i` with `|r_ij| < radius`,
        * where `r_ij = x_i - x_j` (minimum image in periodic directions) [m].
        */
@@ -91,11 +147,50 @@ namespace sphcast
         visit(p, static_cast<std::size_t>(-1), x, radius, f);
       }
 
+      /**
+       * As for_each_neighbour(), over the points of group @p g only.
+       */
+      template <class F>
+      void
+      for_each_neighbour_in_group(const std::size_t            i,
+                                  const unsigned int           g,
+                                  const std::vector<Vec<dim>> &x,
+                                  const double                 radius,
+                                  F                          &&f) const
+      {
+        if (g < groups)
+          visit_group(x[i], i, 0, g, x, radius, f);
+      }
+
+      /**
+       * Each pair once: for the point at position @p k of sorted_indices(),
+       * call `f(j, r_ij, |r_ij|)` for the neighbours j of its group that
+       * come after it in sorted_indices() (i = sorted_indices()[k]). Looping
+       * k over a group's range visits every pair of that group exactly
+       * once, in a fixed order, for symmetric (i < j) pair sums.
+       */
+      template <class F>
+      void
+      for_each_later_neighbour(const std::size_t            k,
+                               const std::vector<Vec<dim>> &x,
+                               const double                 radius,
+                               F                          &&f) const
+      {
+        const std::uint32_t i = sorted[k];
+        visit_group(x[i],
+                    i,
+                    static_cast<std::uint32_t>(k + 1),
+                    group_of_position(k),
+                    x,
+                    radius,
+                    f);
+      }
+
       /// Number of cells of the current grid.
       std::size_t
       n_cells() const
       {
-        return cell_start.empty() ? 0 : cell_start.size() - 1;
+        return cells_per_group;
       }
 
       /**
@@ -127,10 +222,13 @@ namespace sphcast
       std::array<double, dim> edge{};
       std::array<double, dim> inv_edge{};
       std::array<int, dim>    n{};
-      bool                    any_periodic = false;
-      double                  max_radius   = 0.;
+      bool                    any_periodic    = false;
+      double                  max_radius      = 0.;
+      unsigned int            groups          = 1;
+      std::size_t             cells_per_group = 0;
 
-      /// cell_start[c] .. cell_start[c+1] index `sorted` for cell c.
+      /// cell_start[g n_cells + c] .. cell_start[g n_cells + c + 1] index
+      /// `sorted` for cell c of group g.
       std::vector<std::uint32_t> cell_start;
       std::vector<std::uint32_t> sorted;
       std::vector<std::uint32_t> cell_of_point;
@@ -144,6 +242,37 @@ namespace sphcast
           xd -= period_length[d] *
                 std::floor((xd - period_lower[d]) / period_length[d]);
         return static_cast<int>(std::floor((xd - lower[d]) * inv_edge[d]));
+      }
+
+      /// Set up the grid for @p x; returns the number of cells.
+      std::size_t
+      make_grid(const std::vector<Vec<dim>> &x, double cell_size);
+
+      /// Prefix sum of the counts in cell_start and stable scatter into
+      /// `sorted`, by the keys in cell_of_point.
+      void
+      finish_sort();
+
+      /// Cell of @p p, clamped into the grid (round-off at the edge).
+      std::size_t
+      cell_index(const Vec<dim> &p) const
+      {
+        std::size_t c = 0;
+        for (int d = dim - 1; d >= 0; --d)
+          {
+            const int cd = std::clamp(cell_coordinate(p, d), 0, n[d] - 1);
+            c            = c * n[d] + cd;
+          }
+        return c;
+      }
+
+      unsigned int
+      group_of_position(const std::size_t k) const
+      {
+        unsigned int g = 0;
+        while (g + 1 < groups && k >= cell_start[(g + 1) * cells_per_group])
+          ++g;
+        return g;
       }
 
       template <class F>
@@ -182,9 +311,25 @@ namespace sphcast
             const double                 radius,
             F                           &f) const
       {
+        for (unsigned int g = 0; g < groups; ++g)
+          visit_group(p, self, 0, g, x, radius, f);
+      }
+
+      /// The points of group @p g near @p p at sorted positions >= @p first.
+      template <class F>
+      void
+      visit_group(const Vec<dim>              &p,
+                  const std::size_t            self,
+                  const std::uint32_t          first,
+                  const unsigned int           g,
+                  const std::vector<Vec<dim>> &x,
+                  const double                 radius,
+                  F                           &f) const
+      {
         assert(radius <= max_radius * (1. + 1e-12));
         if (sorted.empty())
           return;
+        const std::uint32_t *start   = cell_start.data() + g * cells_per_group;
         const double         radius2 = radius * radius;
         std::array<int, dim> c;
         for (unsigned int d = 0; d < dim; ++d)
@@ -203,8 +348,8 @@ namespace sphcast
                   int cx = c[0] + dx;
                   cx     = cx < 0 ? cx + n[0] : (cx >= n[0] ? cx - n[0] : cx);
                   const std::size_t cell = row_offset + cx;
-                  scan(cell_start[cell],
-                       cell_start[cell + 1],
+                  scan(std::max(start[cell], first),
+                       start[cell + 1],
                        p,
                        self,
                        x,
@@ -218,8 +363,8 @@ namespace sphcast
               const int hi = std::min(c[0] + 1, n[0] - 1);
               if (lo > hi)
                 return;
-              scan(cell_start[row_offset + lo],
-                   cell_start[row_offset + hi + 1],
+              scan(std::max(start[row_offset + lo], first),
+                   start[row_offset + hi + 1],
                    p,
                    self,
                    x,

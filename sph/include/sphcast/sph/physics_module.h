@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <sphcast/common/state_archive.h>
 #include <sphcast/sph/neighbour_search.h>
 #include <sphcast/sph/particles.h>
 #include <string>
@@ -105,6 +106,27 @@ namespace sphcast
       /// thermal state: the pouring temperature).
       virtual void
       added(StepContext<dim> &, std::size_t /*begin*/, std::size_t /*end*/)
+      {}
+
+      /**
+       * Store whatever state of the module outside Particles a continued
+       * run needs (ledgers, per-particle arrays, records) under names that
+       * begin with @p prefix (which ends in '/'). Simulation::save_state()
+       * calls it; the default is a module without state.
+       */
+      virtual void
+      save_state(StateArchive & /*archive*/,
+                 const std::string & /*prefix*/) const
+      {}
+
+      /**
+       * Restore what save_state() stored under @p prefix. Runs after the
+       * particles are restored, on a module set up (initialise()) exactly
+       * as the one that saved; a restored module continues bitwise.
+       */
+      virtual void
+      load_state(const StateArchive & /*archive*/,
+                 const std::string & /*prefix*/)
       {}
     };
   } // namespace sph

@@ -197,7 +197,12 @@ namespace sphcast
 
       // ---- flow
       /// Solve continuity and momentum; false: particles rest (thermal only).
-      bool       flow_enabled = true;
+      bool flow_enabled = true;
+      /// Time after which the melt is at rest [s]: continuity and momentum
+      /// stop, velocities are zero and the run goes on thermal only (a
+      /// filled casting solidifying, at the heat's step instead of the
+      /// acoustic one); <= 0: the flow runs to the end.
+      double flow_end_time = 0.;
       KernelType kernel       = KernelType::cubic_spline;
       /// Smoothing length over particle spacing h/dp [-].
       double         h_over_dp = 1.3;

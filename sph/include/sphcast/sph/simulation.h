@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <sphcast/common/state_archive.h>
 #include <sphcast/sph/neighbour_search.h>
 #include <sphcast/sph/particles.h>
 #include <sphcast/sph/physics_module.h>
@@ -32,8 +33,20 @@ namespace sphcast
       std::size_t n_leaked = 0;
       /// max over fluid of |rho/rho0 - 1| [-].
       double max_density_error = 0.;
-      /// Filled share of the fill region's fluid space [-]; 0 without one.
+      /**
+       * Filled share of the fill region's fluid space [-]; 0 without one:
+       * the share of its lattice sites (those the initial fill would take)
+       * that have melt, fluid or frozen, closer than one particle spacing.
+       */
       double fill_fraction = 0.;
+      /**
+       * Melt particles (fluid and frozen) inside the fill region over its
+       * lattice sites [-]: its melt mass over rho0 times its fluid volume.
+       * Below fill_fraction by the melt's volume error (the melt of a
+       * poured cavity takes 6-7 % more room per particle than dp^d,
+       * docs/verification.md).
+       */
+      double fill_mass_fraction = 0.;
       /// Largest fluid speed [m/s].
       double max_speed = 0.;
     };
@@ -143,6 +156,28 @@ namespace sphcast
       /// The scene.
       const SceneSettings &
       settings() const;
+
+      /**
+       * Store the complete state of the scene under "sph/...": every
+       * particle array in its current order, time, step count, last step
+       * size, inlet emission state, mass ledger, leak count, probe arrival
+       * times, and each module's state (PhysicsModule::save_state() under
+       * "sph/modules/INDEX_NAME/"). What the constructor derives from the
+       * settings (lattice, inlet cross-sections, sound speed, fill
+       * capacity) is not stored; load_state() checks it instead.
+       */
+      void
+      save_state(StateArchive &archive) const;
+
+      /**
+       * Restore a state that save_state() stored, into a simulation built
+       * from the same settings with the same modules added in the same
+       * order (each after its own initialise()). Continuing then is bitwise
+       * identical to continuing the simulation that saved (same thread
+       * count). Throws std::runtime_error for a state of another scene.
+       */
+      void
+      load_state(const StateArchive &archive);
 
     private:
       class Implementation;

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <sphcast/common/state_archive.h>
 #include <sphcast/sph/casting_outputs.h>
 #include <sphcast/sph/enthalpy_model.h>
 #include <sphcast/sph/heat_conduction_cleary1999.h>
@@ -200,6 +201,21 @@ namespace sphcast
       {
         return frozen_count;
       }
+
+      /**
+       * Store the solver's own state under @p prefix (ends in '/'): the
+       * energy ledger, the casting outputs, its clock, the last wall heat
+       * rate and the frozen count. The particles' thermal arrays belong to
+       * Particles (Simulation::save_state()); the per-step scratch is
+       * rebuilt by the next compute_rates().
+       */
+      void
+      save_state(StateArchive &archive, const std::string &prefix) const;
+
+      /// Restore what save_state() stored, into a solver set up with the
+      /// same settings, materials and wall types.
+      void
+      load_state(const StateArchive &archive, const std::string &prefix);
 
     private:
       HeatSettings                              heat_settings;

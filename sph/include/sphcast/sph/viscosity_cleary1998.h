@@ -44,9 +44,25 @@ namespace sphcast
                    const double    mu_ij,
                    const double    F) const
       {
-        const double s = m_j * xi_ * mu_ij / (rho_i * rho_j) * dot(v_ij, r_ij) /
-                         (r2 + eta2_) * F;
-        return s * r_ij;
+        return (m_j *
+                pair_factor(v_ij, r_ij, r2, 1. / (rho_i * rho_j), mu_ij, F)) *
+               r_ij;
+      }
+
+      /**
+       * The pair's factor s [1/(kg s)]: i gains `m_j s r_ij`, j gains
+       * `-m_i s r_ij`, for a symmetric pair loop.
+       * @param inv_rho_ij 1/(rho_i rho_j) [m^6/kg^2]
+       */
+      double
+      pair_factor(const Vec<dim> &v_ij,
+                  const Vec<dim> &r_ij,
+                  const double    r2,
+                  const double    inv_rho_ij,
+                  const double    mu_ij,
+                  const double    F) const
+      {
+        return xi_ * mu_ij * inv_rho_ij * dot(v_ij, r_ij) / (r2 + eta2_) * F;
       }
 
       /// Factor xi [-].

@@ -37,8 +37,21 @@ namespace sphcast
                    const double    mu_sum,
                    const double    F) const
       {
-        const double s = m_j * mu_sum / (rho_i * rho_j) * r2 * F / (r2 + eta2_);
-        return s * v_ij;
+        return (m_j * pair_factor(r2, 1. / (rho_i * rho_j), mu_sum, F)) * v_ij;
+      }
+
+      /**
+       * The pair's factor s [1/(kg s)]: i gains `m_j s v_ij`, j gains
+       * `-m_i s v_ij`, for a symmetric pair loop.
+       * @param inv_rho_ij 1/(rho_i rho_j) [m^6/kg^2]
+       */
+      double
+      pair_factor(const double r2,
+                  const double inv_rho_ij,
+                  const double mu_sum,
+                  const double F) const
+      {
+        return mu_sum * inv_rho_ij * r2 * F / (r2 + eta2_);
       }
 
     private:

@@ -1,0 +1,134 @@
+// Flow scenes with known answers, shared by the tests (tests/sph/flow_*.cc)
+// and `sphcast bench` (apps/benchmarks.cc): one definition of every scene.
+#ifndef sphcast_sph_flow_reference_scenes_h
+#define sphcast_sph_flow_reference_scenes_h
+
+#include <cstddef>
+#include <sphcast/sph/scene_settings.h>
+#include <sphcast/sph/simulation.h>
+#include <string>
+#include <vector>
+
+namespace sphcast
+{
+  namespace sph
+  {
+    namespace reference
+    {
+      /// Channel of the start-up flows (Morris, Fox & Zhu 1997): width
+      /// [m], kinematic viscosity [m^2/s], body force [m/s^2], lid speed of
+      /// the Couette flow [m/s].
+      constexpr double channel_width = 1e-3, channel_viscosity = 1e-6,
+                       channel_force = 1e-4, couette_lid_speed = 1.25e-5;
+
+      /**
+       * Poiseuille (body force, two walls) or, with @p moving_lid, Couette
+       * start-up in a channel @p n particles across, periodic along the
+       * flow (10 dp long in 2D, 8 dp x 8 dp in 3D), c0 = 2e-2 m/s.
+       */
+      SceneSettings
+      channel_scene(int dim, int n, bool moving_lid);
+
+      /// Series solution of the Poiseuille start-up, u_x(y, t) [m/s].
+      double
+      poiseuille_velocity(double y, double t);
+
+      /// Series solution of the Couette start-up, u_x(y, t) [m/s].
+      double
+      couette_velocity(double y, double t);
+
+      /// Relative L2 error of u_x over the fluid particles of a channel
+      /// against the Poiseuille (or, with @p couette, the Couette) series
+      /// at the simulation's time [-].
+      template <int dim>
+      double
+      channel_l2_error(const Simulation<dim> &sim, bool couette);
+
+      /// Figures of a dam break against Martin & Moyce (1952).
+      struct DamBreakFigures
+      {
+        /// Relative front error (Z_sph / Z_data - 1) at each data point
+        /// with T <= T_end [-].
+        std::vector<double> front_error;
+        /// SPH front Z = x/a at those points [-].
+        std::vector<double> front;
+        /// Data times T = t sqrt(2 g / a) of those points [-].
+        std::vector<double> front_time;
+        /// Late front speed dZ/dT from the 4th point to the last, SPH and
+        /// data [-].
+        double speed_sph = 0., speed_data = 0.;
+        /// Largest |H_sph / H_data - 1| of the residual height [-] and the
+        /// number of height points compared.
+        double      max_height_error = 0.;
+        std::size_t n_height_points  = 0;
+        /// Largest leak count seen at any step.
+        std::size_t max_leaked = 0;
+        /// Particles, steps.
+        std::size_t   n_particles = 0;
+        unsigned long n_steps     = 0;
+      };
+
+      /**
+       * 2D dam break of Martin & Moyce (1952): a water column a = 0.05715 m
+       * wide and 2a high, a / @p n_per_width spacing, in a 7a x 3a tank,
+       * run until T = t sqrt(2 g/a) = @p T_end. @p front_csv and
+       * @p height_csv are the data (shared/data/martin_moyce_1952*.csv).
+       * @p threads OpenMP threads (0: the default).
+       */
+      DamBreakFigures
+      martin_moyce_dam_break(unsigned int       n_per_width,
+                             const std::string &front_csv,
+                             const std::string &height_csv,
+                             double             T_end   = 3.,
+                             unsigned int       threads = 0);
+
+      /// Figures of the closed-tank energy check.
+      struct TankEnergyFigures
+      {
+        /// Largest (E - E0)/E0 of kinetic + potential + Tait elastic
+        /// energy [-] and the largest KE / E0 [-].
+        double max_growth = 0., max_kinetic = 0.;
+        /// Final (E - E0)/E0 [-].
+        double        final_change = 0.;
+        std::size_t   max_leaked   = 0;
+        std::size_t   n_particles  = 0;
+        unsigned long n_steps      = 0;
+      };
+
+      /**
+       * Dam break in a closed 4a x 2a tank (a = 0.05 m, column a x 2a,
+       * a / @p n_per_width spacing) to @p t_end [s]: the energy may only
+       * fall (viscosity, delta-SPH).
+       */
+      TankEnergyFigures
+      closed_tank_energy(unsigned int n_per_width, double t_end);
+
+      /// Figures of the HPDC jet into a thin gap.
+      struct JetFigures
+      {
+        bool        finite     = true;
+        std::size_t max_leaked = 0;
+        /// max over steps of max |rho/rho0 - 1| [-].
+        double max_density_error = 0.;
+        /// Particle-steps of fluid behind the baffle (the jet went
+        /// through the gap).
+        std::size_t through_gap = 0;
+        /// |injected - inside - removed| / injected at the end [-].
+        double        mass_ledger_error = 0.;
+        std::size_t   n_particles       = 0;
+        unsigned long n_steps           = 0;
+      };
+
+      /**
+       * HPDC-like hard case: a 50 m/s jet of A356 from a 6 mm gate in the
+       * left wall hits a baffle with a slot 2 mm wide, an outlet behind,
+       * spacing @p dp [m], to @p t_end [s]. The requirement (issue 3): no
+       * NaN, no leak at any step, density error < 3 %.
+       */
+      JetFigures
+      jet_into_gap(double dp = 1e-3, double t_end = 1.5e-3);
+    } // namespace reference
+  }   // namespace sph
+} // namespace sphcast
+
+#endif
