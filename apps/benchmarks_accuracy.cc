@@ -21,20 +21,49 @@ namespace sphcast
     {
       using namespace sph::reference;
 
+      /// The columns of an SPH sweep: @p leading, then the cost (particles,
+      /// steps, wall time, throughput, peak memory), then @p errors.
+      std::vector<std::string>
+      sph_columns(std::vector<std::string>        leading,
+                  const std::vector<std::string> &errors)
+      {
+        for (const char *c : {"n_particles",
+                              "steps",
+                              "wall_time_s",
+                              "particle_steps_per_second",
+                              "peak_memory_bytes"})
+          leading.emplace_back(c);
+        leading.insert(leading.end(), errors.begin(), errors.end());
+        return leading;
+      }
+
+      /// A row of sph_columns(): @p leading, @p n_particles over @p n_steps
+      /// steps in @p wall [s], their particle-steps per second [1/s], the
+      /// peak memory [bytes] now, then @p errors.
+      std::vector<double>
+      sph_row(std::vector<double>        leading,
+              const double               n_particles,
+              const double               n_steps,
+              const double               wall,
+              const std::vector<double> &errors)
+      {
+        leading.insert(leading.end(),
+                       {n_particles,
+                        n_steps,
+                        wall,
+                        n_particles * n_steps / wall,
+                        peak_memory()});
+        leading.insert(leading.end(), errors.begin(), errors.end());
+        return leading;
+      }
+
       /// Poiseuille start-up, 2D, to t = 0.2 s (a quarter of the diffusion
       /// time L^2/nu): L2 error of u_x against resolution.
       BenchTable
       poiseuille(const CommandLine &cl)
       {
         BenchTable t;
-        t.columns                 = {"n_across",
-                                     "dp_m",
-                                     "n_particles",
-                                     "steps",
-                                     "wall_time_s",
-                                     "particle_steps_per_second",
-                                     "peak_memory_bytes",
-                                     "l2_error"};
+        t.columns = sph_columns({"n_across", "dp_m"}, {"l2_error"});
         const std::vector<int> ns = cl.quick ? std::vector<int>{10, 20, 40} :
                                                std::vector<int>{10, 20, 40, 80};
         for (const int n : ns)
@@ -50,14 +79,8 @@ namespace sphcast
             const double e    = channel_l2_error(sim, false);
             const double wall = watch.seconds();
             const double np   = sim.particles().n_particles();
-            t.rows.push_back({double(n),
-                              channel_width / n,
-                              np,
-                              double(sim.n_steps()),
-                              wall,
-                              np * sim.n_steps() / wall,
-                              peak_memory(),
-                              e});
+            t.rows.push_back(sph_row(
+              {double(n), channel_width / n}, np, sim.n_steps(), wall, {e}));
           }
         return t;
       }
@@ -75,16 +98,10 @@ namespace sphcast
           throw std::runtime_error("dam_break: ../shared/data/"
                                    "martin_moyce_1952*.csv not found");
         BenchTable t;
-        t.columns = {"n_per_width",
-                     "dp_m",
-                     "n_particles",
-                     "steps",
-                     "wall_time_s",
-                     "particle_steps_per_second",
-                     "peak_memory_bytes",
-                     "front_error",
-                     "front_speed_error",
-                     "residual_height_error"};
+        t.columns = sph_columns({"n_per_width", "dp_m"},
+                                {"front_error",
+                                 "front_speed_error",
+                                 "residual_height_error"});
         const std::vector<unsigned> ns =
           cl.quick ? std::vector<unsigned>{10, 20} :
                      std::vector<unsigned>{10, 20, 40, 80};
@@ -98,16 +115,13 @@ namespace sphcast
             double       e    = 0.;
             for (const double x : f.front_error)
               e = std::max(e, std::abs(x));
-            t.rows.push_back({double(n),
-                              0.05715 / n,
-                              double(f.n_particles),
-                              double(f.n_steps),
-                              wall,
-                              double(f.n_particles) * f.n_steps / wall,
-                              peak_memory(),
-                              e,
-                              std::abs(f.speed_sph / f.speed_data - 1.),
-                              f.max_height_error});
+            t.rows.push_back(sph_row({double(n), 0.05715 / n},
+                                     double(f.n_particles),
+                                     double(f.n_steps),
+                                     wall,
+                                     {e,
+                                      std::abs(f.speed_sph / f.speed_data - 1.),
+                                      f.max_height_error}));
           }
         return t;
       }
@@ -117,15 +131,8 @@ namespace sphcast
       slab_conduction(const CommandLine &cl)
       {
         BenchTable t;
-        t.columns = {"n_across",
-                     "dp_m",
-                     "n_particles",
-                     "steps",
-                     "wall_time_s",
-                     "particle_steps_per_second",
-                     "peak_memory_bytes",
-                     "l2_error",
-                     "max_error"};
+        t.columns =
+          sph_columns({"n_across", "dp_m"}, {"l2_error", "max_error"});
         const std::vector<unsigned> ns =
           cl.quick ? std::vector<unsigned>{10, 20, 40, 80} :
                      std::vector<unsigned>{10, 20, 40, 80, 160};
@@ -136,15 +143,11 @@ namespace sphcast
             const Stopwatch watch;
             const auto      e    = slab_error(n, 0.05, &cost);
             const double    wall = watch.seconds();
-            t.rows.push_back({double(n),
-                              0.1 / n,
-                              double(cost.n_particles),
-                              double(cost.n_steps),
-                              wall,
-                              double(cost.n_particles) * cost.n_steps / wall,
-                              peak_memory(),
-                              e.second,
-                              e.first});
+            t.rows.push_back(sph_row({double(n), 0.1 / n},
+                                     double(cost.n_particles),
+                                     double(cost.n_steps),
+                                     wall,
+                                     {e.second, e.first}));
           }
         return t;
       }
@@ -154,15 +157,8 @@ namespace sphcast
       stefan(const CommandLine &cl)
       {
         BenchTable t;
-        t.columns = {"stefan_number",
-                     "n_across",
-                     "dp_m",
-                     "n_particles",
-                     "steps",
-                     "wall_time_s",
-                     "particle_steps_per_second",
-                     "peak_memory_bytes",
-                     "front_error"};
+        t.columns =
+          sph_columns({"stefan_number", "n_across", "dp_m"}, {"front_error"});
         const std::vector<unsigned> ns =
           cl.quick ? std::vector<unsigned>{10, 20, 40} :
                      std::vector<unsigned>{10, 20, 40, 80};
@@ -174,15 +170,11 @@ namespace sphcast
               const Stopwatch watch;
               const auto      e    = stefan_error(St, n, &cost);
               const double    wall = watch.seconds();
-              t.rows.push_back({St,
-                                double(n),
-                                0.1 / n,
-                                double(cost.n_particles),
-                                double(cost.n_steps),
-                                wall,
-                                double(cost.n_particles) * cost.n_steps / wall,
-                                peak_memory(),
-                                std::abs(e.second)});
+              t.rows.push_back(sph_row({St, double(n), 0.1 / n},
+                                       double(cost.n_particles),
+                                       double(cost.n_steps),
+                                       wall,
+                                       {std::abs(e.second)}));
             }
         return t;
       }

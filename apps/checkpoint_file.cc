@@ -92,6 +92,37 @@ namespace sphcast
               "write the dataset " + name);
     }
 
+    /// Read all of the dataset @p set as @p memory_type into @p buffer;
+    /// a failure names the dataset @p name of the file @p path.
+    void
+    read_dataset(const hid_t        set,
+                 const hid_t        memory_type,
+                 void              *buffer,
+                 const std::string &path,
+                 const std::string &name)
+    {
+      check(H5Dread(set, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) >=
+              0,
+            path,
+            "read " + name);
+    }
+
+    /// The @p n values of the one-dimensional dataset @p set, read as
+    /// @p memory_type (see read_dataset()).
+    template <typename T>
+    std::vector<T>
+    read_array(const hid_t        set,
+               const hid_t        memory_type,
+               const hsize_t      n,
+               const std::string &path,
+               const std::string &name)
+    {
+      std::vector<T> v(n);
+      if (n > 0)
+        read_dataset(set, memory_type, v.data(), path, name);
+      return v;
+    }
+
     struct ReadContext
     {
       std::string   path;
@@ -125,14 +156,7 @@ namespace sphcast
               H5Tset_size(memory, size);
               H5Tset_strpad(memory, H5T_STR_NULLTERM);
               std::vector<char> buffer(size + 1, '\0');
-              check(H5Dread(object,
-                            memory,
-                            H5S_ALL,
-                            H5S_ALL,
-                            H5P_DEFAULT,
-                            buffer.data()) >= 0,
-                    c.path,
-                    std::string("read ") + name);
+              read_dataset(object, memory, buffer.data(), c.path, name);
               // Written with one terminating NUL after the text, which may
               // itself hold NULs.
               c.archive->put_text(name,
@@ -146,33 +170,16 @@ namespace sphcast
           hsize_t n = 0;
           H5Sget_simple_extent_dims(space, &n, nullptr);
           if (type_class == H5T_FLOAT)
-            {
-              std::vector<double> v(n);
-              if (n > 0)
-                check(H5Dread(object,
-                              H5T_NATIVE_DOUBLE,
-                              H5S_ALL,
-                              H5S_ALL,
-                              H5P_DEFAULT,
-                              v.data()) >= 0,
-                      c.path,
-                      std::string("read ") + name);
-              c.archive->put_reals(name, std::move(v));
-            }
+            c.archive->put_reals(
+              name,
+              read_array<double>(object, H5T_NATIVE_DOUBLE, n, c.path, name));
           else if (type_class == H5T_INTEGER)
-            {
-              std::vector<std::int64_t> v(n);
-              if (n > 0)
-                check(H5Dread(object,
-                              H5T_NATIVE_INT64,
-                              H5S_ALL,
-                              H5S_ALL,
-                              H5P_DEFAULT,
-                              v.data()) >= 0,
-                      c.path,
-                      std::string("read ") + name);
-              c.archive->put_integers(name, std::move(v));
-            }
+            c.archive->put_integers(name,
+                                    read_array<std::int64_t>(object,
+                                                             H5T_NATIVE_INT64,
+                                                             n,
+                                                             c.path,
+                                                             name));
           else
             throw std::runtime_error("HDF5 file " + c.path + ": dataset " +
                                      name + " is of an unknown type");

@@ -920,6 +920,36 @@ namespace sphcast
     const Body h13_die{27., 7800., 460., 200.};
     // DESIGN.md §4 sand at 20 °C, held constant for the analytic solution.
     const Body silica_sand{0.645, 1600., 905., 20.};
+
+    /**
+     * The half_spaces() case @p name: A356 melt @p melt_height [m] on
+     * @p mould_body @p mould_depth [m] deep through @p htc [W/(m^2 K)], to
+     * @p end_time [s]; quick: dp = 0.5 mm, @p quick_cells mould cells and
+     * 5 sub-steps, else dp = 0.25 mm, twice the cells and 10 sub-steps.
+     */
+    VerificationCase
+    half_spaces_case(const std::string &name,
+                     const std::string &description,
+                     const Body        &mould_body,
+                     const double       htc,
+                     const double       melt_height,
+                     const double       mould_depth,
+                     const unsigned int quick_cells,
+                     const double       end_time)
+    {
+      return {name, description, [=](const bool quick) {
+                return half_spaces(name,
+                                   a356_liquid,
+                                   mould_body,
+                                   htc,
+                                   quick ? 5e-4 : 2.5e-4,
+                                   melt_height,
+                                   mould_depth,
+                                   quick ? quick_cells : 2 * quick_cells,
+                                   quick ? 5 : 10,
+                                   end_time);
+              }};
+    }
   } // namespace
 
   std::vector<VerificationCheck>
@@ -945,51 +975,34 @@ namespace sphcast
   verification_cases()
   {
     std::vector<VerificationCase> cases;
-    cases.push_back(
-      {"coupled_half_spaces_a356_h13",
-       "SPH A356 melt on an FEM H13 die, perfect contact (DESIGN.md §3)",
-       [](const bool quick) {
-         return half_spaces("coupled_half_spaces_a356_h13",
-                            a356_liquid,
-                            h13_die,
-                            std::numeric_limits<double>::infinity(),
-                            quick ? 5e-4 : 2.5e-4,
-                            0.03,
-                            0.02,
-                            quick ? 160 : 320,
-                            quick ? 5 : 10,
-                            1.0);
-       }});
-    cases.push_back(
-      {"coupled_half_spaces_a356_sand",
-       "SPH A356 melt on an FEM silica sand mould, perfect contact",
-       [](const bool quick) {
-         return half_spaces("coupled_half_spaces_a356_sand",
-                            a356_liquid,
-                            silica_sand,
-                            std::numeric_limits<double>::infinity(),
-                            quick ? 5e-4 : 2.5e-4,
-                            0.06,
-                            0.01,
-                            quick ? 200 : 400,
-                            quick ? 5 : 10,
-                            5.0);
-       }});
-    cases.push_back(
-      {"coupled_half_spaces_a356_h13_htc5000",
-       "SPH A356 melt on an FEM H13 die through h = 5000 W/(m^2 K)",
-       [](const bool quick) {
-         return half_spaces("coupled_half_spaces_a356_h13_htc5000",
-                            a356_liquid,
-                            h13_die,
-                            5000.,
-                            quick ? 5e-4 : 2.5e-4,
-                            0.03,
-                            0.02,
-                            quick ? 160 : 320,
-                            quick ? 5 : 10,
-                            1.0);
-       }});
+    constexpr double perfect_contact = std::numeric_limits<double>::infinity();
+    cases.push_back(half_spaces_case(
+      "coupled_half_spaces_a356_h13",
+      "SPH A356 melt on an FEM H13 die, perfect contact (DESIGN.md §3)",
+      h13_die,
+      perfect_contact,
+      0.03,
+      0.02,
+      160,
+      1.0));
+    cases.push_back(half_spaces_case(
+      "coupled_half_spaces_a356_sand",
+      "SPH A356 melt on an FEM silica sand mould, perfect contact",
+      silica_sand,
+      perfect_contact,
+      0.06,
+      0.01,
+      200,
+      5.0));
+    cases.push_back(half_spaces_case(
+      "coupled_half_spaces_a356_h13_htc5000",
+      "SPH A356 melt on an FEM H13 die through h = 5000 W/(m^2 K)",
+      h13_die,
+      5000.,
+      0.03,
+      0.02,
+      160,
+      1.0));
     cases.push_back(
       {"coupled_composite_wall_a356_h13",
        "Steady composite wall: SPH A356 slab under a fixed-temperature lid "

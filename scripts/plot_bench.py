@@ -145,10 +145,7 @@ def plot_csv(path, out_dir, dpi):
         if k > 1 or rcol:
             ax.legend(loc="best")
     fig.suptitle(f"Benchmark {stem.replace('_', ' ')}", fontsize=12)
-    out = os.path.join(out_dir, stem + ".png")
-    fig.savefig(out, dpi=dpi)
-    plt.close(fig)
-    return out
+    return save_figure(fig, out_dir, stem + ".png", dpi)
 
 
 def plot_throughput(csvs, out_dir, dpi):
@@ -175,12 +172,22 @@ def plot_throughput(csvs, out_dir, dpi):
     fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
     for k, (label, x, y) in enumerate(lines):
         ax.loglog(x, y, marker=MARKERS[k % len(MARKERS)], ms=5, label=label)
-    ax.set_xlabel("Particles")
-    ax.set_ylabel("Particle steps per second [1/s]")
-    ax.set_title("Throughput")
+    finish_axes(ax, "Particles", "Particle steps per second [1/s]", "Throughput")
+    return save_figure(fig, out_dir, "throughput.png", dpi)
+
+
+def finish_axes(ax, xlabel, ylabel, title):
+    """Label a one-axes log-log figure; grid and legend."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(loc="best")
-    out = os.path.join(out_dir, "throughput.png")
+
+
+def save_figure(fig, out_dir, name, dpi):
+    """Write fig to out_dir/name at dpi, close it; return the path."""
+    out = os.path.join(out_dir, name)
     fig.savefig(out, dpi=dpi)
     plt.close(fig)
     return out
@@ -210,15 +217,8 @@ def plot_fem_scaling(bench, out_dir, dpi):
                 ax.loglog(cols["n_dofs"][m][o], cols["seconds_per_step"][m][o],
                           marker=MARKERS[k % len(MARKERS)], ms=5, label=f"{d:g}D, {r:g} rank(s)")
                 k += 1
-    ax.set_xlabel("DoFs")
-    ax.set_ylabel("Time per step [s]")
-    ax.set_title("Mould FEM: time per step")
-    ax.grid(True, which="both", alpha=0.25)
-    ax.legend(loc="best")
-    out = os.path.join(out_dir, "fem_scaling.png")
-    fig.savefig(out, dpi=dpi)
-    plt.close(fig)
-    return out
+    finish_axes(ax, "DoFs", "Time per step [s]", "Mould FEM: time per step")
+    return save_figure(fig, out_dir, "fem_scaling.png", dpi)
 
 
 def plot_profile(bench, out_dir, dpi):
@@ -240,10 +240,7 @@ def plot_profile(bench, out_dir, dpi):
         ax.text(v, y, f" {v:.1f} %", va="center")
     ax.set_xlabel("Share of wall time [%]")
     ax.set_title("Profile: coupled gravity plate (shortened)")
-    out = os.path.join(out_dir, "profile.png")
-    fig.savefig(out, dpi=dpi)
-    plt.close(fig)
-    return out
+    return save_figure(fig, out_dir, "profile.png", dpi)
 
 
 def main():

@@ -138,37 +138,58 @@ namespace sphcast
         return thermal->solver().model(p, i).conductivity(s);
       };
 
-      // Only the mould walls within reach of the melt exchange heat. The
-      // melt pass marks them, and the wall pass walks those instead of
-      // every wall of the mould: while a casting fills, the walls outnumber
-      // the melt (gravity plate at 0.2 s: 1008 walls, 336 melt) and walking
-      // all of them made this module 8 % of a step. The pairs and their
-      // summation order are those of a pass over every wall (a wall with no
-      // melt in reach has a rate of exactly 0), so the rates are bitwise the
-      // same.
-      std::vector<unsigned char> near_melt(n, 0);
+      // Each melt-wall pair once, from the melt side: the pair adds +Q to
+      // the melt particle and -Q to the wall (bitwise opposite, so the
+      // ledger closes to round-off), where a second pass from every wall
+      // near the melt evaluated it again. The melt scans only the cell-list
+      // groups that hold mould walls (the simulation's group 1: walls,
+      // frozen melt, inlet), not the fluid cells around it.
+      const auto               &sorted = ctx.cells.sorted_indices();
+      std::vector<unsigned int> wall_groups;
+      for (unsigned int g = 0; g < ctx.cells.n_groups(); ++g)
+        {
+          const auto range = ctx.cells.group_range(g);
+          for (std::size_t k = range.first; k < range.second; ++k)
+            if (is_mould_wall(p, sorted[k]))
+              {
+                wall_groups.push_back(g);
+                break;
+              }
+        }
       // The simulation's thread count, and one thread for small scenes: a
       // parallel region's fork and barrier cost more than the loop there,
       // and on a loaded machine a barrier waits for a descheduled thread
       // (perf of the gravity plate at 0.1 s: 87 % of the samples spinning
       // in libgomp).
-      const int  n_threads = ctx.settings.n_threads > 0 ?
-                               static_cast<int>(ctx.settings.n_threads) :
-                               omp_get_max_threads();
-      const bool parallel  = n >= 8192 && n_threads > 1;
-#pragma omp parallel for num_threads(n_threads) if (parallel) schedule(static)
-      for (std::size_t i = 0; i < n; ++i)
-        {
-                 double q_i = 0.;
-                 // Melt in the casting only: the inlet buffer (still in the ladle)
-                 // exchanges no heat with the mould.
-                 if (p.kind[i] == sph::ParticleKind::fluid ||
-              p.kind[i] == sph::ParticleKind::frozen)
-            {
-                     const double k_i = melt_conductivity(i);
-                     const double V_i = p.mass[i] / p.density[i];
-                     ctx.cells.for_each_neighbour(
+      const int n_threads = ctx.settings.n_threads > 0 ?
+                              static_cast<int>(ctx.settings.n_threads) :
+                              omp_get_max_threads();
+      const int n_team    = n >= 8192 ? n_threads : 1;
+      // The walls' share: with several threads one accumulator per thread,
+      // summed in thread order (reproducible for a given thread count).
+      std::fill(rate.begin(), rate.end(), 0.);
+      std::vector<double> thread_wall_rate(n_team > 1 ? n_team * n : 0, 0.);
+#pragma omp parallel num_threads(n_team) if (n_team > 1)
+      {
+        double *const wall_rate =
+          n_team > 1 ?
+            thread_wall_rate.data() + std::size_t(omp_get_thread_num()) * n :
+            rate.data();
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            // Melt in the casting only: the inlet buffer (still in the
+            // ladle) exchanges no heat with the mould.
+            if (p.kind[i] != sph::ParticleKind::fluid &&
+                p.kind[i] != sph::ParticleKind::frozen)
+              continue;
+            double       q_i = 0.;
+            const double k_i = melt_conductivity(i);
+            const double V_i = p.mass[i] / p.density[i];
+            for (const unsigned int g : wall_groups)
+              ctx.cells.for_each_neighbour_in_group(
                 i,
+                g,
                 p.position,
                 radius,
                 [&](const std::size_t    j,
@@ -176,63 +197,31 @@ namespace sphcast
                     const double         r) {
                   if (!is_mould_wall(p, j) || r == 0.)
                     return;
-#pragma omp atomic write
-                  near_melt[j]     = 1;
                   const double d_n = std::abs(sph::dot(r_ij, normals[j]));
                   const double K =
                     sph::series_pair_conductance(k_i, k_wall[j], h_now, d_n);
-                  q_i += sph::pair_heat_rate(V_i,
-                                             V_wall,
-                                             K,
-                                             p.temperature[i],
-                                             p.temperature[j],
-                                             r,
-                                             w.gradient_factor(r),
-                                             eta2);
+                  const double Q = sph::pair_heat_rate(V_i,
+                                                       V_wall,
+                                                       K,
+                                                       p.temperature[i],
+                                                       p.temperature[j],
+                                                       r,
+                                                       w.gradient_factor(r),
+                                                       eta2);
+                  q_i += Q;
+                  wall_rate[j] -= Q;
                 });
-              p.enthalpy_rate[i] += q_i / p.mass[i];
-            }
-          rate[i] = q_i;
-        }
-
-#pragma omp parallel for num_threads(n_threads) if (parallel) \
-  schedule(static) reduction(+ : total)
+            p.enthalpy_rate[i] += q_i / p.mass[i];
+            rate[i] = q_i;
+          }
+      }
       for (std::size_t i = 0; i < n; ++i)
-        {
-          double q_i = 0.;
-          if (near_melt[i] && is_mould_wall(p, i))
-            {
-              ctx.cells.for_each_neighbour(
-                i,
-                p.position,
-                radius,
-                [&](const std::size_t    j,
-                    const sph::Vec<dim> &r_ij,
-                    const double         r) {
-                  if ((p.kind[j] != sph::ParticleKind::fluid &&
-                       p.kind[j] != sph::ParticleKind::frozen) ||
-                      r == 0.)
-                    return;
-                  const double k_j = melt_conductivity(j);
-                  const double V_j = p.mass[j] / p.density[j];
-                  const double d_n = std::abs(sph::dot(r_ij, normals[i]));
-                  // Same argument order as from the melt side, so that K
-                  // and the product of volumes are bitwise the same.
-                  const double K =
-                    sph::series_pair_conductance(k_j, k_wall[i], h_now, d_n);
-                  q_i -= sph::pair_heat_rate(V_j,
-                                             V_wall,
-                                             K,
-                                             p.temperature[j],
-                                             p.temperature[i],
-                                             r,
-                                             w.gradient_factor(r),
-                                             eta2);
-                });
-              total += q_i;
-              rate[i] = q_i;
-            }
-        }
+        if (is_mould_wall(p, i))
+          {
+            for (int t = 0; t < n_team && n_team > 1; ++t)
+              rate[i] += thread_wall_rate[t * n + i];
+            total += rate[i];
+          }
       last_rate = total;
     }
 

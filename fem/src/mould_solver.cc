@@ -291,6 +291,12 @@ namespace sphcast
         bool                                           local = false;
         typename DoFHandler<dim>::active_cell_iterator cell;
         dealii::Point<dim>                             reference;
+        /// The cell's DoFs and their shape values at the point: the mould
+        /// does not move, so the interpolation weights are computed once
+        /// (an FEValues object per point and per call cost the coupling
+        /// ~10 ms per coupling step for a thousand wall particles).
+        std::vector<types::global_dof_index> dofs;
+        std::vector<double>                  weights;
       };
       std::vector<ProbeLocation>      probes;
       std::vector<dealii::Point<dim>> sample_points;
@@ -726,6 +732,15 @@ namespace sphcast
                 GeometryInfo<dim>::project_to_unit_cell(unit);
             }
         }
+      for (auto &w : where)
+        if (w.local)
+          {
+            w.dofs.resize(fe.n_dofs_per_cell());
+            w.cell->get_dof_indices(w.dofs);
+            w.weights.resize(fe.n_dofs_per_cell());
+            for (unsigned int j = 0; j < fe.n_dofs_per_cell(); ++j)
+              w.weights[j] = fe.shape_value(j, w.reference);
+          }
       return where;
     }
 
@@ -737,19 +752,29 @@ namespace sphcast
                                      const bool conductivity) const
     {
       std::vector<double> v(where.size(), 0.);
-      std::vector<double> T(1);
+      // One gather of every DoF the local points need, then each point's
+      // weighted sum (the nodal values satisfy the hanging-node
+      // constraints, as FEValues::get_function_values would read them).
+      std::vector<types::global_dof_index> dofs;
+      for (const auto &w : where)
+        if (w.local)
+          dofs.insert(dofs.end(), w.dofs.begin(), w.dofs.end());
+      std::vector<PetscScalar> values(dofs.size());
+      if (!dofs.empty())
+        ghosted.extract_subvector_to(dofs, values);
+      std::size_t offset = 0;
       for (unsigned int i = 0; i < where.size(); ++i)
         if (where[i].local)
           {
-            const Quadrature<dim> point(where[i].reference);
-            FEValues<dim>         fe_values(mapping, fe, point, update_values);
-            fe_values.reinit(where[i].cell);
-            fe_values.get_function_values(ghosted, T);
+            double T = 0.;
+            for (std::size_t j = 0; j < where[i].weights.size(); ++j)
+              T += where[i].weights[j] * values[offset + j];
+            offset += where[i].weights.size();
             v[i] =
               conductivity ?
                 settings.materials[material_of_id[where[i].cell->material_id()]]
-                  .second.conductivity.value(T[0]) :
-                T[0];
+                  .second.conductivity.value(T) :
+                T;
           }
       Utilities::MPI::sum(v, comm, v);
       return v;

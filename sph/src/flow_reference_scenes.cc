@@ -80,11 +80,10 @@ namespace sphcast
       }
 
       double
-      poiseuille_velocity(const double y, const double t)
+      poiseuille_velocity(const double y, const double t, const double nu)
       {
-        const double L = channel_width, nu = channel_viscosity,
-                     F = channel_force;
-        double v       = F / (2 * nu) * y * (L - y);
+        const double L = channel_width, F = channel_force;
+        double       v = F / (2 * nu) * y * (L - y);
         for (int k = 0; k < 200; ++k)
           {
             const int m = 2 * k + 1;

@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
+#include <omp.h>
 #include <sphcast/sph/heat_conduction_cleary1999.h>
 #include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
 #include <sphcast/sph/kernel_wendland1995.h>
@@ -12,6 +14,12 @@ namespace sphcast
   {
     namespace
     {
+      /// Fewest particles per thread of a parallel pair pass: below it a
+      /// parallel region's fork and barrier cost more than the work they
+      /// share (and on a loaded machine a barrier waits for a descheduled
+      /// thread).
+      constexpr std::size_t min_particles_per_thread = 2048;
+
       /// Solve the symmetric positive definite `M g = b` in place of b; falls
       /// back to `b / (tr M / dim)` when M is near singular (a particle with
       /// neighbours on a line only).
@@ -154,7 +162,13 @@ namespace sphcast
       const std::size_t n = particles.n_particles();
       heat_rate.assign(n, 0.);
       wall_heat_rate.assign(n, 0.);
-      const bool any_gradient = !want_gradient.empty();
+      const auto &sorted = cells.sorted_indices();
+      if (sorted.size() != n)
+        throw std::logic_error(
+          "heat conduction: the cell list was not built on these particles");
+      bool any_gradient = false;
+      for (const std::uint8_t g : want_gradient)
+        any_gradient = any_gradient || g;
       if (any_gradient)
         gradient.resize(n);
 
@@ -162,119 +176,236 @@ namespace sphcast
       const double     eta2   = 0.01 * h * h;
       const auto      &x      = particles.position;
       const auto      &T      = particles.temperature;
+      const auto      &mat    = particles.material;
       constexpr double inf    = std::numeric_limits<double>::infinity();
+      // K of a fixed-temperature wall pair: 4 k_i, as series law with
+      // k_j = h = inf.
+      const auto fixed_wall_conductance = [](const double k) {
+        return series_pair_conductance(k, inf, inf, 0.);
+      };
 
-#pragma omp parallel
+      volume.resize(n);
+      bool any_htc = false;
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          volume[i] = particles.mass[i] / particles.density[i];
+          any_htc   = any_htc || role[i] == ThermalRole::htc_wall;
+        }
+
+      // Accumulator layout per thread: q (n), q_wall (n), then per
+      // particle the moments of the corrected gradient when wanted: b
+      // (dim) and the upper triangle of M (dim (dim + 1)/2).
+      constexpr std::size_t n_moments = dim + dim * (dim + 1) / 2;
+      const std::size_t     block = n * (2 + (any_gradient ? n_moments : 0));
+      const unsigned int    max_threads =
+        n_threads > 0 ? n_threads : omp_get_max_threads();
+      const unsigned int n_team =
+        static_cast<unsigned int>(std::max<std::size_t>(
+          1, std::min<std::size_t>(max_threads, n / min_particles_per_thread)));
+      thread_sums.assign(n_team * block, 0.);
+
+      // Group ends in sorted order: each pair once means the later
+      // neighbours of i's own group plus every neighbour in later groups.
+      const unsigned int       n_groups = cells.n_groups();
+      std::vector<std::size_t> group_end(n_groups);
+      for (unsigned int g = 0; g < n_groups; ++g)
+        group_end[g] = cells.group_range(g).second;
+
+#pragma omp parallel num_threads(n_team) if (n_team > 1)
       {
-        std::vector<WallPair<dim>> htc_pairs;
+        double *const q =
+          thread_sums.data() + std::size_t(omp_get_thread_num()) * block;
+        double *const q_wall  = q + n;
+        double *const moments = q + 2 * n;
+        // Adds the gradient moments of pair (i, j) to particle a, with
+        // c = V_other F: b += c (T_j - T_i) r_ij and M -= c r_ij (x) r_ij
+        // hold from both sides, since r_ji (x) r_ji = r_ij (x) r_ij and
+        // (T_i - T_j) r_ji = (T_j - T_i) r_ij.
+        const auto add_moments = [&](const std::size_t a,
+                                     const double      c,
+                                     const double      dT,
+                                     const Vec<dim>   &r_ij) {
+          double *m = moments + a * n_moments;
+          for (int d = 0; d < dim; ++d)
+            m[d] += c * dT * r_ij[d];
+          int k = dim;
+          for (int d = 0; d < dim; ++d)
+            for (int e = d; e < dim; ++e)
+              m[k++] -= c * r_ij[d] * r_ij[e];
+        };
+
+#pragma omp for schedule(static)
+        for (std::size_t k = 0; k < n; ++k)
+          {
+            const std::size_t i      = sorted[k];
+            const ThermalRole role_i = role[i];
+            if (role_i == ThermalRole::adiabatic)
+              continue;
+            unsigned int g = 0;
+            while (k >= group_end[g])
+              ++g;
+            const bool   active_i = role_i == ThermalRole::active;
+            const double V_i      = volume[i];
+            const double T_i      = T[i];
+            const bool   grad_i   = any_gradient && want_gradient[i];
+            double       q_i = 0., q_wall_i = 0.;
+
+            const auto pair = [&](const std::size_t j,
+                                  const Vec<dim>   &r_ij,
+                                  const double      r) {
+              const ThermalRole role_j   = role[j];
+              const bool        active_j = role_j == ThermalRole::active;
+              if (role_j == ThermalRole::adiabatic || (!active_i && !active_j))
+                return;
+              const double F = w.gradient_factor(r);
+              if (any_gradient)
+                {
+                  const double dT = T[j] - T_i;
+                  if (grad_i)
+                    add_moments(i, volume[j] * F, dT, r_ij);
+                  if (want_gradient[j])
+                    add_moments(j, V_i * F, dT, r_ij);
+                }
+              if (active_i && active_j)
+                {
+                  const double Q =
+                    mat[j] == mat[i] ?
+                      pair_heat_rate_kirchhoff(V_i,
+                                               volume[j],
+                                               kirchhoff[i],
+                                               kirchhoff[j],
+                                               r,
+                                               F,
+                                               eta2) :
+                      pair_heat_rate(V_i,
+                                     volume[j],
+                                     pair_conductance_cleary1999(
+                                       conductivity[i], conductivity[j]),
+                                     T_i,
+                                     T[j],
+                                     r,
+                                     F,
+                                     eta2);
+                  q_i += Q;
+                  q[j] -= Q;
+                }
+              else if (active_i && role_j == ThermalRole::fixed_wall)
+                {
+                  const double Q =
+                    pair_heat_rate(V_i,
+                                   volume[j],
+                                   fixed_wall_conductance(conductivity[i]),
+                                   T_i,
+                                   T[j],
+                                   r,
+                                   F,
+                                   eta2);
+                  q_i += Q;
+                  q_wall_i -= Q;
+                }
+              else if (active_j && role_i == ThermalRole::fixed_wall)
+                {
+                  // Seen from j: r_ji = -r_ij has the same length, so Q is
+                  // the one a gather from j computes.
+                  const double Q =
+                    pair_heat_rate(volume[j],
+                                   V_i,
+                                   fixed_wall_conductance(conductivity[j]),
+                                   T[j],
+                                   T_i,
+                                   r,
+                                   F,
+                                   eta2);
+                  q[j] += Q;
+                  q_wall[j] -= Q;
+                }
+              // htc pairs: gathered below.
+            };
+            cells.for_each_later_neighbour(k, x, radius, pair);
+            for (unsigned int g2 = g + 1; g2 < n_groups; ++g2)
+              cells.for_each_neighbour_in_group(i, g2, x, radius, pair);
+            q[i] += q_i;
+            q_wall[i] += q_wall_i;
+          }
+
+          // Sum the threads' accumulators in thread order (reproducible).
 #pragma omp for schedule(static)
         for (std::size_t i = 0; i < n; ++i)
           {
-            if (role[i] != ThermalRole::active)
-              continue;
-            const double V_i    = particles.mass[i] / particles.density[i];
-            const double k_i    = conductivity[i];
-            const double T_i    = T[i];
-            const auto   mat_i  = particles.material[i];
-            const bool   grad   = any_gradient && want_gradient[i];
-            double       q      = 0.;
-            double       q_wall = 0.;
-            Vec<dim>     normal;
-            Vec<dim>     b;
-            std::array<std::array<double, dim>, dim> M{};
-            htc_pairs.clear();
-
-            cells.for_each_neighbour(
-              i,
-              x,
-              radius,
-              [&](const std::size_t j, const Vec<dim> &r_ij, const double r) {
-                const ThermalRole role_j = role[j];
-                if (role_j == ThermalRole::adiabatic)
-                  return;
-                const double F   = w.gradient_factor(r);
-                const double V_j = particles.mass[j] / particles.density[j];
-                if (grad)
-                  {
-                    // grad_i W_ij = r_ij F; x_j - x_i = -r_ij.
-                    const double c = V_j * F;
-                    for (int a = 0; a < dim; ++a)
-                      {
-                        b[a] += c * (T[j] - T_i) * r_ij[a];
-                        for (int e = 0; e < dim; ++e)
-                          M[a][e] -= c * r_ij[a] * r_ij[e];
-                      }
-                  }
-                switch (role_j)
-                  {
-                    case ThermalRole::active:
-                      if (particles.material[j] == mat_i)
-                        q += pair_heat_rate_kirchhoff(
-                          V_i, V_j, kirchhoff[i], kirchhoff[j], r, F, eta2);
-                      else
-                        q += pair_heat_rate(
-                          V_i,
-                          V_j,
-                          pair_conductance_cleary1999(k_i, conductivity[j]),
-                          T_i,
-                          T[j],
-                          r,
-                          F,
-                          eta2);
-                      break;
-                      case ThermalRole::fixed_wall: {
-                        const double Q = pair_heat_rate(
-                          V_i,
-                          V_j,
-                          series_pair_conductance(k_i, inf, inf, 0.),
-                          T_i,
-                          T[j],
-                          r,
-                          F,
-                          eta2);
-                        q += Q;
-                        q_wall -= Q;
-                        break;
-                      }
-                    case ThermalRole::htc_wall:
-                      normal += (V_j * F) * r_ij;
-                      htc_pairs.push_back({j, r_ij, r, F});
-                      break;
-                    default:
-                      break;
-                  }
-              });
-
-            if (!htc_pairs.empty())
+            double qi = 0., qwi = 0.;
+            for (unsigned int t = 0; t < n_team; ++t)
               {
-                const double nn = norm(normal);
-                if (nn > 0.)
-                  normal *= 1. / nn;
-                for (const auto &pair : htc_pairs)
-                  {
-                    const std::size_t j = pair.j;
-                    const double V_j = particles.mass[j] / particles.density[j];
-                    const double d_n = std::abs(dot(pair.r_ij, normal));
-                    const double Q   = pair_heat_rate(
-                      V_i,
-                      V_j,
-                      series_pair_conductance(
-                        k_i, inf, wall_htc[particles.material[j]], d_n),
-                      T_i,
-                      T[j],
-                      pair.r,
-                      pair.F,
-                      eta2);
-                    q += Q;
-                    q_wall -= Q;
-                  }
+                qi += thread_sums[t * block + i];
+                qwi += thread_sums[t * block + n + i];
               }
-            heat_rate[i]      = q;
-            wall_heat_rate[i] = q_wall;
-            if (grad)
-              gradient[i] = solve_symmetric<dim>(M, b);
+            heat_rate[i]      = role[i] == ThermalRole::active ? qi : 0.;
+            wall_heat_rate[i] = qwi;
+            if (any_gradient && want_gradient[i])
+              {
+                std::array<double, n_moments> m{};
+                for (unsigned int t = 0; t < n_team; ++t)
+                  for (std::size_t c = 0; c < n_moments; ++c)
+                    m[c] += thread_sums[t * block + 2 * n + i * n_moments + c];
+                Vec<dim>                                 b;
+                std::array<std::array<double, dim>, dim> M{};
+                for (int d = 0; d < dim; ++d)
+                  b[d] = m[d];
+                int c = dim;
+                for (int d = 0; d < dim; ++d)
+                  for (int e = d; e < dim; ++e)
+                    M[d][e] = M[e][d] = m[c++];
+                gradient[i] = solve_symmetric<dim>(M, b);
+              }
           }
       }
+
+      if (!any_htc)
+        return;
+      // Heat-transfer-coefficient walls: the wall normal at i is the
+      // direction of sum_j V_j grad_i W_ij over i's htc neighbours, so
+      // these pairs are gathered from the active side once it is known.
+      std::vector<WallPair<dim>> htc_pairs;
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          if (role[i] != ThermalRole::active)
+            continue;
+          Vec<dim> normal;
+          htc_pairs.clear();
+          cells.for_each_neighbour(i,
+                                   x,
+                                   radius,
+                                   [&](const std::size_t j,
+                                       const Vec<dim>   &r_ij,
+                                       const double      r) {
+                                     if (role[j] != ThermalRole::htc_wall)
+                                       return;
+                                     const double F = w.gradient_factor(r);
+                                     normal += (volume[j] * F) * r_ij;
+                                     htc_pairs.push_back({j, r_ij, r, F});
+                                   });
+          if (htc_pairs.empty())
+            continue;
+          const double nn = norm(normal);
+          if (nn > 0.)
+            normal *= 1. / nn;
+          for (const auto &pair : htc_pairs)
+            {
+              const std::size_t j   = pair.j;
+              const double      d_n = std::abs(dot(pair.r_ij, normal));
+              const double      Q =
+                pair_heat_rate(volume[i],
+                               volume[j],
+                               series_pair_conductance(
+                                 conductivity[i], inf, wall_htc[mat[j]], d_n),
+                               T[i],
+                               T[j],
+                               pair.r,
+                               pair.F,
+                               eta2);
+              heat_rate[i] += Q;
+              wall_heat_rate[i] -= Q;
+            }
+        }
     }
 
 

@@ -32,6 +32,7 @@ namespace sphcast
           ThermalKernel::cubic_spline_monaghan1992;
       thermal =
         std::make_unique<ThermalSolver<dim>>(heat_settings, ctx.h, kernel);
+      thermal->set_n_threads(ctx.settings.n_threads);
       thermal->initialise(ctx.particles);
       cache_energy(ctx.particles);
       update_viscosity(ctx.particles);

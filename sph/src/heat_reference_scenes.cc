@@ -69,19 +69,6 @@ namespace sphcast
                          pure_melting_point = 933.47;
         constexpr double celsius            = 273.15;
 
-        HeatSettings
-        a356_settings(const SolidFractionModel model)
-        {
-          HeatSettings s;
-          s.enabled                = true;
-          s.initial_temperature    = 680. + celsius;
-          s.melt                   = MeltProperties::from_library("A356");
-          s.solidification.enabled = true;
-          s.solidification.model   = model;
-          s.solidification.freeze_at_coherency = true;
-          return s;
-        }
-
         template <int dim>
         bool
         sane(const Particles<dim> &p)
@@ -94,6 +81,19 @@ namespace sphcast
           return true;
         }
       } // namespace
+
+      HeatSettings
+      a356_settings(const SolidFractionModel model)
+      {
+        HeatSettings s;
+        s.enabled                = true;
+        s.initial_temperature    = 680. + celsius;
+        s.melt                   = MeltProperties::from_library("A356");
+        s.solidification.enabled = true;
+        s.solidification.model   = model;
+        s.solidification.freeze_at_coherency = true;
+        return s;
+      }
 
       MeltProperties
       pure_metal(const double k_s, const double k_l)

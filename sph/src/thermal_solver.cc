@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <omp.h>
 #include <sphcast/sph/solidification_coherency.h>
 #include <sphcast/sph/solidification_viscosity_krieger1959.h>
 #include <sphcast/sph/thermal_solver.h>
@@ -13,6 +14,19 @@ namespace sphcast
     namespace
     {
       constexpr std::size_t n_material_indices = 256;
+
+      /// Threads for a per-particle loop over @p n particles: at most
+      /// @p n_threads (0: omp_get_max_threads()), one per 2048 particles.
+      /// A small scene runs serially: the fork and barrier of a parallel
+      /// region cost more than these loops there.
+      int
+      team_size(const unsigned int n_threads, const std::size_t n)
+      {
+        const std::size_t max_threads =
+          n_threads > 0 ? n_threads : omp_get_max_threads();
+        return static_cast<int>(
+          std::max<std::size_t>(1, std::min(max_threads, n / 2048)));
+      }
 
       double
       feeding_end_temperature(const HeatSettings &s)
@@ -239,7 +253,8 @@ namespace sphcast
       want_gradient.assign(track ? n : 0, 0);
       outputs.reserve_ids(particles.next_id);
 
-#pragma omp parallel for schedule(static)
+      const int team = team_size(n_threads, n);
+#pragma omp parallel for num_threads(team) if (team > 1) schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         {
           roles[i] = role(particles, i);
@@ -294,7 +309,8 @@ namespace sphcast
       const double     t     = current_time;
       constexpr double nan   = std::numeric_limits<double>::quiet_NaN();
 
-#pragma omp parallel for schedule(static)
+      const int team = team_size(n_threads, n);
+#pragma omp parallel for num_threads(team) if (team > 1) schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         {
           if (roles[i] != ThermalRole::active)

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <sys/wait.h>
 #include <thread>
+#include <tiny_coupled_case.h>
 #include <unistd.h>
 
 using namespace sphcast;
@@ -76,41 +77,16 @@ namespace
   std::string
   coupled_case(const double end_time, const double checkpoint_interval)
   {
-    std::ostringstream t;
-    t << "set Dimension = 2\nset Case name = tiny_coupled\n"
-      << "subsection Time\n  set End time = " << end_time
-      << "\n  set Time step = 0.001\nend\n"
-      << "subsection Output\n  set Interval = 0.01\n"
-      << "  set Probe interval = 0.002\n"
-      << "  set Checkpoint interval = " << checkpoint_interval << "\nend\n"
-      << "subsection Geometry\n  set Particle spacing = 0.001\n"
-      << "  set Container boxes = 0.01,0.01 : 0.04,0.045\n"
-      << "  set Open top = true\n"
-      << "  set Fluid boxes = 0.01,0.01 : 0.04,0.014\n"
-      << "  set Domain = 0.005,0.005 : 0.045,0.046\nend\n"
-      << "subsection Inflow\n  set Inlets = 0.025,0.025 : 0,-1 : 0.005\n"
-      << "  set Speed table = 0:0.3\nend\n"
-      << "subsection Probes\n  set Fill region = 0.01,0.01 : 0.04,0.016\nend\n"
-      << "subsection Heat\n  set Enabled = true\n"
-      << "  set Initial melt temperature = 620\n"
-      << "  subsection Thermal wall\n    set Type = Adiabatic\n  end\nend\n"
-      << "subsection Solidification\n  set Enabled = true\n"
-      << "  set Coherency fraction = 0.2\nend\n"
-      << "subsection Coupling\n  set Sub-steps = 50\n"
-      << "  set Interfacial heat transfer coefficient = 20000\nend\n"
-      << "subsection Mould\n  set Enabled = true\n"
-      << "  set Cavity boundaries = cavity\n"
-      << "  set Initial temperature = 100\n"
-      << "  set Probes = floor: 0.025, 0.0095\n"
-      << "  subsection Mesh\n    set Source = block\n"
-      << "    set Block size = 0.05, 0.03\n    set Block cells = 25, 15\n"
-      << "    set Cavity = 0.01, 0.01, 0.04, 0.03\n  end\n"
-      << "  subsection Materials\n    set Assignment = mould: h13_steel\n  end\n"
-      << "  subsection Time integration\n    set Nonlinear tolerance = 1e-10\n"
-      << "  end\n"
-      << "  subsection Linear solver\n    set Tolerance = 1e-13\n  end\n"
-      << "end\n";
-    return t.str();
+    TinyCoupledCase c;
+    c.end_time            = end_time;
+    c.output_interval     = 0.01;
+    c.probe_interval      = 0.002;
+    c.checkpoint_interval = checkpoint_interval;
+    c.melt_temperature    = 620.;
+    c.mould_temperature   = 100.;
+    c.coherency_fraction  = 0.2;
+    c.htc                 = 20000.;
+    return tiny_coupled_case(c);
   }
 
   /**

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <memory>
+#include <sphcast/sph/flow_reference_scenes.h>
 #include <sphcast/sph/heat_physics_module.h>
 #include <sphcast/sph/simulation.h>
 
@@ -13,23 +14,7 @@ using namespace sphcast::sph;
 
 namespace
 {
-  constexpr double pi = 3.14159265358979323846;
   constexpr double L = 1e-3, F = 1e-4, rho0 = 1000., mu_liquid = 1e-3;
-
-  /// Poiseuille start-up (DESIGN.md §3) at kinematic viscosity nu [m/s].
-  double
-  poiseuille(const double y, const double t, const double nu)
-  {
-    double v = F / (2 * nu) * y * (L - y);
-    for (int k = 0; k < 200; ++k)
-      {
-        const int m = 2 * k + 1;
-        v -= 4 * F * L * L / (nu * pi * pi * pi * m * m * m) *
-             std::sin(m * pi * y / L) *
-             std::exp(-m * m * pi * pi * nu * t / (L * L));
-      }
-    return v;
-  }
 
   /// Periodic 2D channel of width L driven by the body force F along x.
   SceneSettings
@@ -88,7 +73,8 @@ namespace
     for (std::size_t i = 0; i < p.n_particles(); ++i)
       if (p.kind[i] == ParticleKind::fluid)
         {
-          const double ve = poiseuille(p.position[i][1], sim.time(), nu);
+          const double ve =
+            reference::poiseuille_velocity(p.position[i][1], sim.time(), nu);
           e2 += std::pow(p.velocity[i][0] - ve, 2);
           r2 += ve * ve;
         }

@@ -155,6 +155,56 @@ namespace
     EXPECT_EQ(wall_far, 0u) << what;
     EXPECT_GT(n_wall, 0u) << what;
   }
+
+  /**
+   * Expects Simulation<3>(@p s) to refuse its input with an InputError
+   * naming @p parameter and holding @p fragment in its message; @p what
+   * says what was refused.
+   */
+  void
+  expect_refused(const SceneSettings &s,
+                 const std::string   &what,
+                 const std::string   &parameter,
+                 const std::string   &fragment)
+  {
+    try
+      {
+        Simulation<3> sim(s);
+        FAIL() << what << " was accepted";
+      }
+    catch (const sphcast::InputError &e)
+      {
+        std::printf("  %s: %s\n", what.c_str(), e.what());
+        EXPECT_EQ(e.parameter, parameter);
+        EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos);
+      }
+  }
+
+  /**
+   * A 2D box 20 mm wide and 50 mm high, open-topped container walls, at
+   * spacing @p dp [m], filled by a 10 mm inlet 44 mm up pouring down at
+   * 0.5 m/s; the fill region the space up to @p fill_top [m], grown by a
+   * spacing through the walls: fluid particles may sit a fraction of dp
+   * beyond a wall's surface (the surface is a kernel-smoothed notion), and
+   * a region ending exactly at the wall lost them (measured: the count fell
+   * by 2 at 38 % full).
+   */
+  SceneSettings
+  inlet_filled_box(const double dp, const double fill_top)
+  {
+    SceneSettings s;
+    s.dimension        = 2;
+    s.particle_spacing = dp;
+    s.containers.push_back({Box{{0, 0, 0}, {0.02, 0.05, 0}}, false});
+    Inlet in;
+    in.centre      = {0.01, 0.044, 0};
+    in.direction   = {0, -1, 0};
+    in.radius      = 0.005;
+    in.speed_table = {{0., 0.5}};
+    s.inlets.push_back(in);
+    s.fill_region = Box{{-dp, -dp, 0}, {0.02 + dp, fill_top, 0}};
+    return s;
+  }
 } // namespace
 
 // A closed cube, written in ASCII and in binary: both load to the same
@@ -196,18 +246,10 @@ TEST(GeometrySurface, OpenStlIsInputError)
   auto t = cube(0.02);
   t.pop_back();
   write_ascii_stl(out("cube_open.stl"), t);
-  SceneSettings s = cavity_scene(out("cube_open.stl"), 1e-3, 1.);
-  try
-    {
-      Simulation<3> sim(s);
-      FAIL() << "an open STL was accepted";
-    }
-  catch (const sphcast::InputError &e)
-    {
-      std::printf("  open STL: %s\n", e.what());
-      EXPECT_EQ(e.parameter, "Geometry/Surface files");
-      EXPECT_NE(std::string(e.what()).find("not closed"), std::string::npos);
-    }
+  expect_refused(cavity_scene(out("cube_open.stl"), 1e-3, 1.),
+                 "an open STL",
+                 "Geometry/Surface files",
+                 "not closed");
 }
 
 // The committed cavities load, are closed (the constructor checks), and
@@ -288,20 +330,10 @@ TEST(GeometrySurface, GravityPlate3DFill)
 // before the particle arrays grow (it returns at once).
 TEST(GeometrySurface, AbsurdScaleIsInputErrorBeforeAllocating)
 {
-  SceneSettings s = cavity_scene(mesh("gravity_plate_3d_cavity.stl"),
-                                 1e-3,
-                                 1000.);
-  try
-    {
-      Simulation<3> sim(s);
-      FAIL() << "a 4e14-point lattice was accepted";
-    }
-  catch (const sphcast::InputError &e)
-    {
-      std::printf("  absurd scale: %s\n", e.what());
-      EXPECT_EQ(e.parameter, "Geometry/Particle spacing");
-      EXPECT_NE(std::string(e.what()).find("scale"), std::string::npos);
-    }
+  expect_refused(cavity_scene(mesh("gravity_plate_3d_cavity.stl"), 1e-3, 1000.),
+                 "a 4e14-point lattice",
+                 "Geometry/Particle spacing",
+                 "scale");
 }
 
 // A 2D box filled from an inlet in its lid: the fill fraction of the space
@@ -312,22 +344,9 @@ TEST(GeometrySurface, AbsurdScaleIsInputErrorBeforeAllocating)
 // lattice's).
 TEST(GeometrySurface, FillFractionAndProbeArrival)
 {
-  const double  dp = 1e-3;
-  SceneSettings s;
-  s.dimension        = 2;
-  s.particle_spacing = dp;
-  s.containers.push_back({Box{{0, 0, 0}, {0.02, 0.05, 0}}, false});
-  Inlet in;
-  in.centre      = {0.01, 0.044, 0};
-  in.direction   = {0, -1, 0};
-  in.radius      = 0.005;
-  in.speed_table = {{0., 0.5}};
-  s.inlets.push_back(in);
-  // The fluid space below the inlet, grown by a spacing through the walls:
-  // fluid particles may sit a fraction of dp beyond a wall's surface (the
-  // surface is a kernel-smoothed notion), and a region ending exactly at the
-  // wall lost them (measured: the count fell by 2 at 38 % full).
-  s.fill_region = Box{{-dp, -dp, 0}, {0.02 + dp, 0.04, 0}};
+  const double dp = 1e-3;
+  // The fill region: the fluid space below the inlet.
+  SceneSettings s = inlet_filled_box(dp, 0.04);
   s.probes.push_back(Probe{"under_jet", {0.01, 0.002, 0}});
   s.probes.push_back(Probe{"corner", {0.003, 0.017, 0}});
   Simulation<2> sim(s);
@@ -487,20 +506,9 @@ TEST(GeometrySurface, WallsBesideAnInletBufferHaveNoGap)
 // liquid: freezing half of it changes neither measure.
 TEST(GeometrySurface, InletFilledCavityReachesFullFrozenMeltCounts)
 {
-  const double  dp = 1e-3;
-  SceneSettings s;
-  s.dimension        = 2;
-  s.particle_spacing = dp;
-  s.containers.push_back({Box{{0, 0, 0}, {0.02, 0.05, 0}}, false});
-  Inlet in;
-  in.centre      = {0.01, 0.044, 0};
-  in.direction   = {0, -1, 0};
-  in.radius      = 0.005;
-  in.speed_table = {{0., 0.5}};
-  s.inlets.push_back(in);
-  // The lower 30 mm, through the walls (see FillFractionAndProbeArrival).
-  s.fill_region = Box{{-dp, -dp, 0}, {0.02 + dp, 0.03, 0}};
-  Simulation<2> sim(s);
+  const double dp = 1e-3;
+  // The fill region: the lower 30 mm.
+  Simulation<2> sim(inlet_filled_box(dp, 0.03));
   std::size_t   max_leaked = 0;
   while (sim.time() < 0.5 && sim.diagnostics().fill_fraction < 0.99)
     {

@@ -19,19 +19,6 @@ namespace
 {
   constexpr double C = 273.15;
 
-  HeatSettings
-  a356_settings(const SolidFractionModel model)
-  {
-    HeatSettings s;
-    s.enabled                            = true;
-    s.initial_temperature                = 680. + C;
-    s.melt                               = MeltProperties::from_library("A356");
-    s.solidification.enabled             = true;
-    s.solidification.model               = model;
-    s.solidification.freeze_at_coherency = true;
-    return s;
-  }
-
   /// Checks every particle for finite T, f_s in [0, 1].
   template <int dim>
   void

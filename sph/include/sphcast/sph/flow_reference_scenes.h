@@ -29,9 +29,12 @@ namespace sphcast
       SceneSettings
       channel_scene(int dim, int n, bool moving_lid);
 
-      /// Series solution of the Poiseuille start-up, u_x(y, t) [m/s].
+      /// Series solution of the Poiseuille start-up, u_x(y, t) [m/s], at
+      /// position @p y [m] and time @p t [s] across the channel of
+      /// channel_width driven by channel_force, at kinematic viscosity
+      /// @p nu [m^2/s].
       double
-      poiseuille_velocity(double y, double t);
+      poiseuille_velocity(double y, double t, double nu = channel_viscosity);
 
       /// Series solution of the Couette start-up, u_x(y, t) [m/s].
       double

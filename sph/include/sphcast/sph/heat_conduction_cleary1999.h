@@ -153,8 +153,14 @@ namespace sphcast
      *   direction of `sum_j V_j grad_i W_ij` over those wall neighbours
      *   (exact for a plane wall, the bisector at a corner);
      * - adiabatic walls not at all.
-     * Each pair is evaluated from both sides (threads need no locks), which
-     * gives bitwise opposite contributions.
+     * Each pair except the htc ones is evaluated once, from the particle
+     * that comes first in the cell list's order (group by group, as the
+     * flow loop), and adds +Q_ij to i and -Q_ij to j: half the kernel,
+     * distance and conductance work of a gather from both sides. With
+     * several threads each thread adds into its own accumulator, summed in
+     * thread order, so results are bitwise reproducible for a given thread
+     * count. The htc pairs are gathered from the melt side, because the
+     * wall normal at i must be known before their first pair.
      *
      * Optionally the temperature gradient with the first-order kernel
      * correction `grad T_i = M_i^-1 sum_j V_j (T_j - T_i) grad_i W_ij`,
@@ -173,6 +179,18 @@ namespace sphcast
       smoothing_length() const
       {
         return h;
+      }
+
+      /**
+       * Threads of compute(); 0 (the default) for omp_get_max_threads().
+       * Below 2048 particles per thread it uses fewer (one for a small
+       * scene), because the fork and barrier of a parallel region cost more
+       * than the pair loop there.
+       */
+      void
+      set_n_threads(const unsigned int n)
+      {
+        n_threads = n;
       }
 
       /// Kernel support radius 2h [m]: the neighbour-search radius.
@@ -215,6 +233,15 @@ namespace sphcast
     private:
       double        h;
       ThermalKernel kernel;
+      unsigned int  n_threads = 0;
+
+      /// Per-thread pair sums of the last compute() (thread t owns a block
+      /// of n (2 + moments) entries): scratch, not state, kept to avoid an
+      /// allocation per step. compute() is therefore not reentrant on one
+      /// object.
+      mutable std::vector<double> thread_sums;
+      /// V = m/rho of every particle [m^dim], scratch as thread_sums.
+      mutable std::vector<double> volume;
 
       template <class Kernel>
       void

@@ -291,6 +291,12 @@ namespace sphcast
       std::pair<double, double>
       stefan_error(double St, unsigned int n, SceneCost *cost = nullptr);
 
+      /// Heat settings of the A356 hard cases: library A356 melt at 680 °C
+      /// (953.15 K), solidification by @p model, particles frozen at
+      /// coherency.
+      HeatSettings
+      a356_settings(SolidFractionModel model);
+
       /// Figures of the copper chill against A356 (hard case).
       struct ChillFigures
       {

@@ -71,6 +71,16 @@ namespace sphcast
       void
       set_wall_type(std::uint8_t material, ThermalWallType type, double htc);
 
+      /// Threads of the rate and update loops; 0 (the default) for
+      /// omp_get_max_threads(). Small scenes run on fewer (see
+      /// HeatConductionCleary1999::set_n_threads()).
+      void
+      set_n_threads(const unsigned int n)
+      {
+        n_threads = n;
+        conduction.set_n_threads(n);
+      }
+
       /// The enthalpy model of particle @p i.
       const EnthalpyModel &
       model(const Particles<dim> &particles, std::size_t i) const;
@@ -231,6 +241,7 @@ namespace sphcast
       double              current_time        = 0.;
       double              last_wall_heat_rate = 0.;
       std::size_t         frozen_count        = 0;
+      unsigned int        n_threads           = 0;
 
       // Scratch of the last compute_rates().
       std::vector<ThermalRole>  roles;
