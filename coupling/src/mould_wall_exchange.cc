@@ -183,8 +183,11 @@ namespace sphcast
             if (p.kind[i] != sph::ParticleKind::fluid &&
                 p.kind[i] != sph::ParticleKind::frozen)
               continue;
-            double       q_i = 0.;
-            const double k_i = melt_conductivity(i);
+            double q_i = 0.;
+            // k(T) of the melt only for particles that meet a mould wall:
+            // the property evaluation (Kirchhoff form, mushy state) costs
+            // more than the scan, and most melt is away from the walls.
+            double       k_i = -1.;
             const double V_i = p.mass[i] / p.density[i];
             for (const unsigned int g : wall_groups)
               ctx.cells.for_each_neighbour_in_group(
@@ -197,6 +200,8 @@ namespace sphcast
                     const double         r) {
                   if (!is_mould_wall(p, j) || r == 0.)
                     return;
+                  if (k_i < 0.)
+                    k_i = melt_conductivity(i);
                   const double d_n = std::abs(sph::dot(r_ij, normals[j]));
                   const double K =
                     sph::series_pair_conductance(k_i, k_wall[j], h_now, d_n);

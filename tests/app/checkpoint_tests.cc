@@ -60,10 +60,14 @@ namespace
       }
     for (const auto &[name, v] : a.integer_entries())
       if (!skipped(name))
-        EXPECT_EQ(v, b.integers(name)) << name;
+        {
+          EXPECT_EQ(v, b.integers(name)) << name;
+        }
     for (const auto &[name, v] : a.text_entries())
       if (!skipped(name))
-        EXPECT_EQ(v, b.text(name)) << name;
+        {
+          EXPECT_EQ(v, b.text(name)) << name;
+        }
   }
 
   /**

@@ -91,7 +91,7 @@ namespace sphcast
     {
       Point3 point{};
       /// Points into the fluid space.
-      Point3 normal{0., 1., 0.};
+      Point3 normal{{0., 1., 0.}};
     };
 
     /**
@@ -135,7 +135,7 @@ namespace sphcast
     struct Inlet
     {
       Point3 centre{};
-      Point3 direction{0., 1., 0.};
+      Point3 direction{{0., 1., 0.}};
       /// Radius (3D) or half width (2D) [m].
       double radius = 0.;
       /// Speed along direction over time [s -> m/s].
@@ -150,7 +150,7 @@ namespace sphcast
     struct Piston
     {
       Box       box;
-      Point3    direction{1., 0., 0.};
+      Point3    direction{{1., 0., 0.}};
       TimeTable speed_table;
     };
 
@@ -217,7 +217,7 @@ namespace sphcast
       /// delta-SPH coefficient delta [-].
       double delta = 0.1;
       /// Gravity [m/s^2].
-      Point3 gravity{0., -9.81, 0.};
+      Point3 gravity{{0., -9.81, 0.}};
       /// Artificial sound speed c0 [m/s]; <= 0: 10 times the largest of
       /// sqrt(2 g H) over the fluid's height and the inlet speeds.
       double sound_speed = 0.;
