@@ -172,6 +172,31 @@ namespace sphcast
        * dt (1 - theta) (joules), ARKODE 1 and 0 (watts). Returns the heat
        * added (the sum of the added entries).
        */
+      /// The evaluators one cell's assembly needs, for both time schemes:
+      /// the volume terms, the heat capacity at the mass quadrature (nodal
+      /// when lumped) and the boundary faces.
+      struct CellEvaluators
+      {
+        CellEvaluators(const Impl &s, const bool with_points)
+          : values(s.mapping,
+                   s.fe,
+                   s.cell_quadrature,
+                   update_values | update_gradients | update_JxW_values |
+                     (with_points ? update_quadrature_points : update_default))
+          , mass(s.mapping,
+                 s.fe,
+                 s.mass_quadrature,
+                 update_values | update_JxW_values)
+          , face(s.mapping,
+                 s.fe,
+                 s.face_quadrature,
+                 update_values | update_JxW_values)
+        {}
+        FEValues<dim>     values;
+        FEValues<dim>     mass;
+        FEFaceValues<dim> face;
+      };
+
       double
       add_boundary_terms(
         const typename DoFHandler<dim>::active_cell_iterator &cell,
@@ -906,24 +931,13 @@ namespace sphcast
       if (A)
         *A = 0.;
 
-      FEValues<dim>                        fe_values(mapping,
-                              fe,
-                              cell_quadrature,
-                              update_values | update_gradients |
-                                update_JxW_values |
-                                (source ? update_quadrature_points :
-                                                                 update_default));
-      FEValues<dim>                        fe_mass(mapping,
-                            fe,
-                            mass_quadrature,
-                            update_values | update_JxW_values);
-      FEFaceValues<dim>                    fe_face(mapping,
-                                fe,
-                                face_quadrature,
-                                update_values | update_JxW_values);
-      const unsigned int                   n = fe.n_dofs_per_cell();
-      FullMatrix<double>                   cell_matrix(n, n);
-      Vector<double>                       cell_rhs(n);
+      CellEvaluators     evaluators(*this, static_cast<bool>(source));
+      FEValues<dim>     &fe_values = evaluators.values;
+      FEValues<dim>     &fe_mass   = evaluators.mass;
+      FEFaceValues<dim> &fe_face   = evaluators.face;
+      const unsigned int n         = fe.n_dofs_per_cell();
+      FullMatrix<double> cell_matrix(n, n);
+      Vector<double>     cell_rhs(n);
       std::vector<types::global_dof_index> dofs(n);
       std::vector<double>                  Tq(cell_quadrature.size()),
         Toq(cell_quadrature.size()), Tm(mass_quadrature.size()),
@@ -1293,24 +1307,13 @@ namespace sphcast
         *M = 0.;
       if (K)
         *K = 0.;
-      FEValues<dim>                        fe_values(mapping,
-                              fe,
-                              cell_quadrature,
-                              update_values | update_gradients |
-                                update_JxW_values |
-                                (source ? update_quadrature_points :
-                                                                 update_default));
-      FEValues<dim>                        fe_mass(mapping,
-                            fe,
-                            mass_quadrature,
-                            update_values | update_JxW_values);
-      FEFaceValues<dim>                    fe_face(mapping,
-                                fe,
-                                face_quadrature,
-                                update_values | update_JxW_values);
-      const unsigned int                   n = fe.n_dofs_per_cell();
-      FullMatrix<double>                   cell_M(n, n), cell_K(n, n);
-      Vector<double>                       cell_f(n);
+      CellEvaluators     evaluators(*this, static_cast<bool>(source));
+      FEValues<dim>     &fe_values = evaluators.values;
+      FEValues<dim>     &fe_mass   = evaluators.mass;
+      FEFaceValues<dim> &fe_face   = evaluators.face;
+      const unsigned int n         = fe.n_dofs_per_cell();
+      FullMatrix<double> cell_M(n, n), cell_K(n, n);
+      Vector<double>     cell_f(n);
       std::vector<types::global_dof_index> dofs(n);
       std::vector<double>                  Tq(cell_quadrature.size()),
         Tm(mass_quadrature.size());
