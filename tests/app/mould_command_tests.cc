@@ -50,18 +50,7 @@ TEST(MouldCommand, SandBlockRunsAndWritesItsOutputs)
     EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + f)) << f;
   std::ifstream  in(dir + "/out/summary.json");
   nlohmann::json s = nlohmann::json::parse(in);
-  for (const char *key : {"case",
-                          "dim",
-                          "end_time_s",
-                          "steps",
-                          "wall_time_s",
-                          "particles",
-                          "mould_dofs",
-                          "particle_steps_per_second",
-                          "peak_memory_bytes",
-                          "energy_balance_relative_error",
-                          "mass_balance_relative_error",
-                          "errors"})
+  for (const auto &key : common_summary_keys())
     EXPECT_TRUE(s.contains(key)) << key;
   EXPECT_EQ(s["dim"], 2);
   EXPECT_NEAR(s["end_time_s"].get<double>(), 4., 1e-12);

@@ -60,24 +60,15 @@ TEST(RunCases, TinyCoupledCastingCompletes)
   ASSERT_EQ(r.exit_status, 0) << r.out << r.err;
   const std::string out = dir + "/out";
   const auto        s   = read_summary(out);
-  for (const char *key : {"case",
-                          "dim",
-                          "end_time_s",
-                          "steps",
-                          "wall_time_s",
-                          "particles",
-                          "mould_dofs",
-                          "particle_steps_per_second",
-                          "peak_memory_bytes",
-                          "energy_balance_relative_error",
-                          "mass_balance_relative_error",
-                          "errors",
-                          "fill_time_s",
+  std::vector<std::string> keys = common_summary_keys();
+  for (const char *key : {"fill_time_s",
                           "fill_fraction_max",
                           "time_to_full_solidification_s",
                           "solidification_start_s",
                           "peak_mould_probe_temperatures_C",
                           "peak_mould_wall_temperature_C"})
+    keys.push_back(key);
+  for (const auto &key : keys)
     EXPECT_TRUE(s.contains(key)) << "summary.json lacks " << key;
   EXPECT_EQ(s["status"], "completed");
   EXPECT_EQ(s["case"], "tiny_coupled");

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <vector>
 
 namespace sphcast
 {
@@ -68,6 +69,26 @@ namespace sphcast
     {
       std::ofstream out(path);
       out << text;
+    }
+    /// The summary.json keys every command that runs a case writes (`run`
+    /// and `mould`); each command's test adds its own.
+    inline const std::vector<std::string> &
+    common_summary_keys()
+    {
+      static const std::vector<std::string> keys{
+        "case",
+        "dim",
+        "end_time_s",
+        "steps",
+        "wall_time_s",
+        "particles",
+        "mould_dofs",
+        "particle_steps_per_second",
+        "peak_memory_bytes",
+        "energy_balance_relative_error",
+        "mass_balance_relative_error",
+        "errors"};
+      return keys;
     }
   } // namespace testing
 } // namespace sphcast
