@@ -44,13 +44,12 @@ namespace sphcast
         }
 
       sph::Particles<dim> &p = sim.particles();
-      for (std::size_t i = 0; i < p.n_particles(); ++i)
-        if (p.kind[i] == sph::ParticleKind::wall &&
-            p.material[i] == settings.mould_material &&
-            thermal->solver().role(p, i) != sph::ThermalRole::adiabatic)
-          throw std::logic_error(
-            "MeltMouldCoupling: the thermal solver must treat the mould "
-            "wall material as adiabatic; the coupling is its only path");
+      // The coupling is the only path between melt and mould: the
+      // conduction sum takes no heat across the mould walls and hands the
+      // pairs it meets to the exchange module.
+      thermal->solver().set_wall_type(settings.mould_material,
+                                      sph::ThermalWallType::coupled,
+                                      0.);
 
       const auto &points  = mould.interface_points();
       const auto &normals = mould.interface_normals();

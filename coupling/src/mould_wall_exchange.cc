@@ -60,6 +60,7 @@ namespace sphcast
         k_wall.assign(n, 0.);
       if (normals.size() != n)
         normals.assign(n, sph::Vec<dim>());
+      mould_walls_valid_for = static_cast<std::size_t>(-1);
     }
 
     template <int dim>
@@ -100,6 +101,7 @@ namespace sphcast
       permute(k_wall, old_index_of_new);
       permute(rate, old_index_of_new);
       permute(heat, old_index_of_new);
+      mould_walls_valid_for = static_cast<std::size_t>(-1);
     }
 
     template <int dim>
@@ -129,33 +131,46 @@ namespace sphcast
       const double eta2   = 0.01 * ctx.h * ctx.h;
       const double radius = w.support_radius();
       const double V_wall = std::pow(dp, dim);
-      const bool   has_fs = !p.solid_fraction.empty();
-      double       total  = 0.;
-
-      auto melt_conductivity = [&](const std::size_t i) {
-        const sph::ThermalState s{p.temperature[i],
-                                  has_fs ? p.solid_fraction[i] : 0.};
-        return thermal->solver().model(p, i).conductivity(s);
-      };
-
-      // Each melt-wall pair once, from the melt side: the pair adds +Q to
-      // the melt particle and -Q to the wall (bitwise opposite, so the
-      // ledger closes to round-off), where a second pass from every wall
-      // near the melt evaluated it again. The melt scans only the cell-list
-      // groups that hold mould walls (the simulation's group 1: walls,
-      // frozen melt, inlet), not the fluid cells around it.
-      const auto               &sorted = ctx.cells.sorted_indices();
-      std::vector<unsigned int> wall_groups;
-      for (unsigned int g = 0; g < ctx.cells.n_groups(); ++g)
+      // The melt's k(T, f_s) as the thermal solver evaluated it in this
+      // step's compute_rates() (which runs before this module's): the
+      // property model is not evaluated twice.
+      const std::vector<double> &k_melt = thermal->solver().last_conductivity();
+      if (k_melt.size() != n)
+        throw std::logic_error("MouldWallExchange: runs after the thermal "
+                               "solver's compute_rates()");
+      if (mould_walls_valid_for != n)
         {
-          const auto range = ctx.cells.group_range(g);
-          for (std::size_t k = range.first; k < range.second; ++k)
-            if (is_mould_wall(p, sorted[k]))
-              {
-                wall_groups.push_back(g);
-                break;
-              }
+          mould_walls.clear();
+          for (std::size_t i = 0; i < n; ++i)
+            if (is_mould_wall(p, i))
+              mould_walls.push_back(static_cast<std::uint32_t>(i));
+          mould_walls_valid_for = n;
         }
+
+      // Each melt-wall pair once: +Q to the melt particle, -Q to the wall
+      // (bitwise opposite, so the ledger closes to round-off). The fluid
+      // melt's pairs come from the conduction pass, which visits them in
+      // its own neighbour scan; frozen melt shares the walls' cell group
+      // and is scanned here (few particles while the cavity fills).
+      const auto &fluid_pairs = thermal->solver().last_coupled_pairs();
+      frozen_pairs.clear();
+      for (std::size_t i = 0; i < n; ++i)
+        if (p.kind[i] == sph::ParticleKind::frozen)
+          ctx.cells.for_each_neighbour_in_group(
+            i,
+            sph::boundary_cell_group,
+            p.position,
+            radius,
+            [&](const std::size_t    j,
+                const sph::Vec<dim> &r_ij,
+                const double         r) {
+              if (is_mould_wall(p, j))
+                frozen_pairs.push_back({static_cast<std::uint32_t>(i),
+                                        static_cast<std::uint32_t>(j),
+                                        r_ij,
+                                        r});
+            });
+
       // The simulation's thread count, and one thread for small scenes: a
       // parallel region's fork and barrier cost more than the loop there,
       // and on a loaded machine a barrier waits for a descheduled thread
@@ -165,68 +180,55 @@ namespace sphcast
                               static_cast<int>(ctx.settings.n_threads) :
                               omp_get_max_threads();
       const int n_team    = n >= 8192 ? n_threads : 1;
-      // The walls' share: with several threads one accumulator per thread,
-      // summed in thread order (reproducible for a given thread count).
+      // With several threads one accumulator per thread over both
+      // particles, summed in thread order (reproducible for a given thread
+      // count); pairs are split in contiguous ranges.
       std::fill(rate.begin(), rate.end(), 0.);
-      std::vector<double> thread_wall_rate(n_team > 1 ? n_team * n : 0, 0.);
+      thread_rate.assign(n_team > 1 ? n_team * n : 0, 0.);
+      const std::size_t n_fluid_pairs = fluid_pairs.size();
+      const std::size_t n_pairs       = n_fluid_pairs + frozen_pairs.size();
 #pragma omp parallel num_threads(n_team) if (n_team > 1)
       {
-        double *const wall_rate =
-          n_team > 1 ?
-            thread_wall_rate.data() + std::size_t(omp_get_thread_num()) * n :
-            rate.data();
+        double *const q = n_team > 1 ? thread_rate.data() +
+                                         std::size_t(omp_get_thread_num()) * n :
+                                       rate.data();
 #pragma omp for schedule(static)
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t k = 0; k < n_pairs; ++k)
           {
-            // Melt in the casting only: the inlet buffer (still in the
-            // ladle) exchanges no heat with the mould.
-            if (p.kind[i] != sph::ParticleKind::fluid &&
-                p.kind[i] != sph::ParticleKind::frozen)
+            const sph::CoupledWallPair<dim> &pair =
+              k < n_fluid_pairs ? fluid_pairs[k] :
+                                  frozen_pairs[k - n_fluid_pairs];
+            const std::size_t i = pair.melt, j = pair.wall;
+            const double      r = pair.distance;
+            if (r == 0.)
               continue;
-            double q_i = 0.;
-            // k(T) of the melt only for particles that meet a mould wall:
-            // the property evaluation (Kirchhoff form, mushy state) costs
-            // more than the scan, and most melt is away from the walls.
-            double       k_i = -1.;
-            const double V_i = p.mass[i] / p.density[i];
-            for (const unsigned int g : wall_groups)
-              ctx.cells.for_each_neighbour_in_group(
-                i,
-                g,
-                p.position,
-                radius,
-                [&](const std::size_t    j,
-                    const sph::Vec<dim> &r_ij,
-                    const double         r) {
-                  if (!is_mould_wall(p, j) || r == 0.)
-                    return;
-                  if (k_i < 0.)
-                    k_i = melt_conductivity(i);
-                  const double d_n = std::abs(sph::dot(r_ij, normals[j]));
-                  const double K =
-                    sph::series_pair_conductance(k_i, k_wall[j], h_now, d_n);
-                  const double Q = sph::pair_heat_rate(V_i,
-                                                       V_wall,
-                                                       K,
-                                                       p.temperature[i],
-                                                       p.temperature[j],
-                                                       r,
-                                                       w.gradient_factor(r),
-                                                       eta2);
-                  q_i += Q;
-                  wall_rate[j] -= Q;
-                });
-            p.enthalpy_rate[i] += q_i / p.mass[i];
-            rate[i] = q_i;
+            const double d_n = std::abs(sph::dot(pair.r, normals[j]));
+            const double K =
+              sph::series_pair_conductance(k_melt[i], k_wall[j], h_now, d_n);
+            const double Q = sph::pair_heat_rate(p.mass[i] / p.density[i],
+                                                 V_wall,
+                                                 K,
+                                                 p.temperature[i],
+                                                 p.temperature[j],
+                                                 r,
+                                                 w.gradient_factor(r),
+                                                 eta2);
+            q[i] += Q;
+            q[j] -= Q;
           }
       }
+      if (n_team > 1)
+        for (std::size_t i = 0; i < n; ++i)
+          for (int t = 0; t < n_team; ++t)
+            rate[i] += thread_rate[t * n + i];
+      // Melt in the casting only (fluid, frozen): the inlet buffer, still
+      // in the ladle, has no pairs.
+      double total = 0.;
       for (std::size_t i = 0; i < n; ++i)
-        if (is_mould_wall(p, i))
-          {
-            for (int t = 0; t < n_team && n_team > 1; ++t)
-              rate[i] += thread_wall_rate[t * n + i];
-            total += rate[i];
-          }
+        if (rate[i] != 0. && !is_mould_wall(p, i))
+          p.enthalpy_rate[i] += rate[i] / p.mass[i];
+      for (const std::uint32_t i : mould_walls)
+        total += rate[i];
       last_rate = total;
     }
 
@@ -261,6 +263,7 @@ namespace sphcast
       rate      = archive.reals(prefix + "rate");
       heat      = archive.reals(prefix + "heat");
       last_rate = archive.real(prefix + "last_rate");
+      mould_walls_valid_for = static_cast<std::size_t>(-1);
     }
 
     template class MouldWallExchange<2>;

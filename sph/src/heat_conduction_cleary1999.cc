@@ -104,16 +104,17 @@ namespace sphcast
     template <int dim>
     void
     HeatConductionCleary1999<dim>::compute(
-      const Particles<dim>            &particles,
-      const CellList<dim>             &cells,
-      const std::vector<ThermalRole>  &role,
-      const std::vector<double>       &conductivity,
-      const std::vector<double>       &kirchhoff,
-      const std::vector<double>       &wall_htc,
-      const std::vector<std::uint8_t> &want_gradient,
-      std::vector<double>             &heat_rate,
-      std::vector<double>             &wall_heat_rate,
-      std::vector<Vec<dim>>           &gradient) const
+      const Particles<dim>              &particles,
+      const CellList<dim>               &cells,
+      const std::vector<ThermalRole>    &role,
+      const std::vector<double>         &conductivity,
+      const std::vector<double>         &kirchhoff,
+      const std::vector<double>         &wall_htc,
+      const std::vector<std::uint8_t>   &want_gradient,
+      std::vector<double>               &heat_rate,
+      std::vector<double>               &wall_heat_rate,
+      std::vector<Vec<dim>>             &gradient,
+      std::vector<CoupledWallPair<dim>> *coupled_pairs) const
     {
       if (kernel == ThermalKernel::cubic_spline_monaghan1992)
         compute_with(CubicSplineKernel<dim>(h),
@@ -126,7 +127,8 @@ namespace sphcast
                      want_gradient,
                      heat_rate,
                      wall_heat_rate,
-                     gradient);
+                     gradient,
+                     coupled_pairs);
       else
         compute_with(WendlandC2Kernel<dim>(h),
                      particles,
@@ -138,7 +140,8 @@ namespace sphcast
                      want_gradient,
                      heat_rate,
                      wall_heat_rate,
-                     gradient);
+                     gradient,
+                     coupled_pairs);
     }
 
 
@@ -147,17 +150,18 @@ namespace sphcast
     template <class Kernel>
     void
     HeatConductionCleary1999<dim>::compute_with(
-      const Kernel                    &w,
-      const Particles<dim>            &particles,
-      const CellList<dim>             &cells,
-      const std::vector<ThermalRole>  &role,
-      const std::vector<double>       &conductivity,
-      const std::vector<double>       &kirchhoff,
-      const std::vector<double>       &wall_htc,
-      const std::vector<std::uint8_t> &want_gradient,
-      std::vector<double>             &heat_rate,
-      std::vector<double>             &wall_heat_rate,
-      std::vector<Vec<dim>>           &gradient) const
+      const Kernel                      &w,
+      const Particles<dim>              &particles,
+      const CellList<dim>               &cells,
+      const std::vector<ThermalRole>    &role,
+      const std::vector<double>         &conductivity,
+      const std::vector<double>         &kirchhoff,
+      const std::vector<double>         &wall_htc,
+      const std::vector<std::uint8_t>   &want_gradient,
+      std::vector<double>               &heat_rate,
+      std::vector<double>               &wall_heat_rate,
+      std::vector<Vec<dim>>             &gradient,
+      std::vector<CoupledWallPair<dim>> *coupled_pairs) const
     {
       const std::size_t n = particles.n_particles();
       heat_rate.assign(n, 0.);
@@ -203,6 +207,15 @@ namespace sphcast
         static_cast<unsigned int>(std::max<std::size_t>(
           1, std::min<std::size_t>(max_threads, n / min_particles_per_thread)));
       thread_sums.assign(n_team * block, 0.);
+      const bool collect = coupled_pairs != nullptr;
+      if (collect)
+        {
+          coupled_pairs->clear();
+          thread_pairs.resize(n_team);
+          for (auto &list : thread_pairs)
+            list.clear();
+        }
+      std::vector<int> thread_groups(collect ? 2 * n_team : 0);
 
       // Group ends in sorted order: each pair once means the later
       // neighbours of i's own group plus every neighbour in later groups.
@@ -215,8 +228,12 @@ namespace sphcast
       {
         double *const q =
           thread_sums.data() + std::size_t(omp_get_thread_num()) * block;
-        double *const q_wall  = q + n;
-        double *const moments = q + 2 * n;
+        double *const                            q_wall  = q + n;
+        double *const                            moments = q + 2 * n;
+        std::vector<CoupledWallPair<dim>> *const pairs =
+          collect ? &thread_pairs[omp_get_thread_num()] : nullptr;
+        int lowest_coupled_group = static_cast<int>(n_groups);
+        int highest_fluid_group  = -1;
         // Adds the gradient moments of pair (i, j) to particle a, with
         // c = V_other F: b += c (T_j - T_i) r_ij and M -= c r_ij (x) r_ij
         // hold from both sides, since r_ji (x) r_ji = r_ij (x) r_ij and
@@ -244,17 +261,42 @@ namespace sphcast
             unsigned int g = 0;
             while (k >= group_end[g])
               ++g;
+            if (role_i == ThermalRole::coupled_wall)
+              {
+                // The hand-over is complete only if fluid scans every
+                // coupled wall: these must lie in a later group.
+                lowest_coupled_group =
+                  std::min(lowest_coupled_group, static_cast<int>(g));
+                continue;
+              }
+            if (collect && particles.kind[i] == ParticleKind::fluid)
+              highest_fluid_group =
+                std::max(highest_fluid_group, static_cast<int>(g));
             const bool   active_i = role_i == ThermalRole::active;
             const double V_i      = volume[i];
             const double T_i      = T[i];
             const bool   grad_i   = any_gradient && want_gradient[i];
-            double       q_i = 0., q_wall_i = 0.;
+            // Fluid melt (group 0) meets every coupled wall near it in this
+            // scan; frozen melt shares the walls' group and sees only the
+            // later ones, so the coupling scans for those itself.
+            const bool collect_i =
+              collect && particles.kind[i] == ParticleKind::fluid;
+            double q_i = 0., q_wall_i = 0.;
 
             const auto pair = [&](const std::size_t j,
                                   const Vec<dim>   &r_ij,
                                   const double      r) {
               const ThermalRole role_j   = role[j];
               const bool        active_j = role_j == ThermalRole::active;
+              if (role_j == ThermalRole::coupled_wall)
+                {
+                  if (collect_i)
+                    pairs->push_back({static_cast<std::uint32_t>(i),
+                                      static_cast<std::uint32_t>(j),
+                                      r_ij,
+                                      r});
+                  return;
+                }
               if (role_j == ThermalRole::adiabatic || (!active_i && !active_j))
                 return;
               const double F = w.gradient_factor(r);
@@ -328,6 +370,12 @@ namespace sphcast
             q_wall[i] += q_wall_i;
           }
 
+        if (collect)
+          {
+            thread_groups[2 * omp_get_thread_num()]     = lowest_coupled_group;
+            thread_groups[2 * omp_get_thread_num() + 1] = highest_fluid_group;
+          }
+
           // Sum the threads' accumulators in thread order (reproducible).
 #pragma omp for schedule(static)
         for (std::size_t i = 0; i < n; ++i)
@@ -359,6 +407,24 @@ namespace sphcast
           }
       }
 
+      if (collect)
+        {
+          int lowest = static_cast<int>(n_groups), highest = -1;
+          for (unsigned int t = 0; t < n_team; ++t)
+            {
+              lowest  = std::min(lowest, thread_groups[2 * t]);
+              highest = std::max(highest, thread_groups[2 * t + 1]);
+            }
+          if (lowest <= highest)
+            throw std::logic_error(
+              "heat conduction: coupled walls must lie in a later cell-list "
+              "group than the fluid (the simulation's grouping) for their "
+              "pairs to be handed over");
+          for (const auto &list : thread_pairs)
+            coupled_pairs->insert(coupled_pairs->end(),
+                                  list.begin(),
+                                  list.end());
+        }
       if (!any_htc)
         return;
       // Heat-transfer-coefficient walls: the wall normal at i is the

@@ -656,7 +656,8 @@ namespace sphcast
       // the rate loops below rely on it, and build_cells() runs before every
       // flow evaluation, after the kinds of the step are known.
       cells.build(p.position, support, 2, [this](const std::size_t i) {
-        return p.kind[i] == ParticleKind::fluid ? 0u : 1u;
+        return p.kind[i] == ParticleKind::fluid ? fluid_cell_group :
+                                                  boundary_cell_group;
       });
       cells_valid = true;
     }

@@ -121,6 +121,8 @@ namespace sphcast
             return ThermalRole::htc_wall;
           case ThermalWallType::conducting:
             return ThermalRole::active;
+          case ThermalWallType::coupled:
+            return ThermalRole::coupled_wall;
           default:
             return ThermalRole::adiabatic;
         }
@@ -280,7 +282,8 @@ namespace sphcast
                          want_gradient,
                          heat_rate,
                          wall_heat,
-                         gradient);
+                         gradient,
+                         any_coupled_wall() ? &coupled_pairs : nullptr);
 
       double to_walls = 0.;
       for (std::size_t i = 0; i < n; ++i)

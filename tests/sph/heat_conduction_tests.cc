@@ -3,11 +3,13 @@
 // 2D square, composite wall with a conductivity ratio of 100.
 #include "heat_test_scenes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <limits>
 #include <sphcast/sph/heat_conduction_cleary1999.h>
+#include <sphcast/sph/physics_module.h>
 #include <sphcast/sph/thermal_solver.h>
 #include <vector>
 
@@ -217,4 +219,79 @@ TEST(HeatConductionCompositeWall, SteadyStateWithConductivityRatio100)
   EXPECT_NEAR((T_int2 - T_int) / (T_L - T_R), 0., 0.01);
   // Steady: what enters on the left leaves on the right.
   EXPECT_LT(std::abs(solver.wall_heat_rate()) / (q_exact * 8 * strip.dp), 1e-3);
+}
+
+
+
+TEST(HeatConductionCoupledWalls, HandsOverEveryFluidWallPairOnce)
+{
+  // Walls a coupling evaluates (the FEM mould): the conduction pass takes
+  // no heat across them (fluid rates bitwise those of adiabatic walls) and
+  // hands over each fluid-wall pair within the support exactly once, the
+  // same list with one or two threads; frozen melt is left to the coupling.
+  // 4 900 particles: enough for the pass to split over two threads.
+  Box<2>       box(0.05, 64, 2500.);
+  HeatSettings s = slab_settings(700., 300.);
+  s.wall.type    = ThermalWallType::adiabatic;
+  auto &p        = box.particles;
+  // One fluid particle beside the wall is frozen melt.
+  std::size_t frozen = 0;
+  while (!(p.kind[frozen] == ParticleKind::fluid &&
+           p.position[frozen][0] < box.dp &&
+           p.position[frozen][1] > 0.3 * box.length))
+    ++frozen;
+  p.kind[frozen]      = ParticleKind::frozen;
+  const auto group_of = [&](const std::size_t i) {
+    return p.kind[i] == ParticleKind::fluid ? fluid_cell_group :
+                                              boundary_cell_group;
+  };
+  box.cells.build(p.position, 2. * box.h, 2, group_of);
+
+  const auto rates_with = [&](const ThermalWallType type,
+                              const unsigned int    threads) {
+    ThermalSolver<2> solver(s, box.h);
+    solver.set_n_threads(threads);
+    solver.initialise(p);
+    solver.set_wall_type(1, type, 0.);
+    for (std::size_t i = 0; i < p.n_particles(); ++i)
+      solver.set_temperature(p, i, 600. + 4e3 * p.position[i][0]);
+    solver.compute_rates(p, box.cells);
+    return std::make_pair(p.enthalpy_rate, solver.last_coupled_pairs());
+  };
+  const auto [adiabatic_rate, no_pairs] =
+    rates_with(ThermalWallType::adiabatic, 1);
+  const auto [coupled_rate, pairs] = rates_with(ThermalWallType::coupled, 1);
+  EXPECT_TRUE(no_pairs.empty());
+  EXPECT_EQ(coupled_rate, adiabatic_rate);
+
+  // Every fluid-wall pair closer than 2h, by brute force.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> expected, found;
+  for (std::uint32_t i = 0; i < p.n_particles(); ++i)
+    for (std::uint32_t j = 0; j < p.n_particles(); ++j)
+      if (p.kind[i] == ParticleKind::fluid && p.kind[j] == ParticleKind::wall &&
+          norm(p.position[i] - p.position[j]) < 2. * box.h)
+        expected.emplace_back(i, j);
+  for (const auto &pair : pairs)
+    {
+      found.emplace_back(pair.melt, pair.wall);
+      EXPECT_DOUBLE_EQ(pair.distance,
+                       norm(p.position[pair.melt] - p.position[pair.wall]));
+      EXPECT_LT(norm(pair.r - (p.position[pair.melt] - p.position[pair.wall])),
+                1e-15);
+    }
+  ASSERT_GT(expected.size(), 500u);
+  std::sort(found.begin(), found.end());
+  EXPECT_EQ(found, expected);
+
+  // The list does not depend on the thread count.
+  const auto [rate_2, pairs_2] = rates_with(ThermalWallType::coupled, 2);
+  ASSERT_EQ(pairs_2.size(), pairs.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    EXPECT_TRUE(pairs_2[k].melt == pairs[k].melt &&
+                pairs_2[k].wall == pairs[k].wall);
+
+  // Fluid and walls in one group: the pass would miss the pairs whose wall
+  // comes first, so it refuses.
+  box.cells.build(p.position, 2. * box.h);
+  EXPECT_THROW(rates_with(ThermalWallType::coupled, 1), std::logic_error);
 }

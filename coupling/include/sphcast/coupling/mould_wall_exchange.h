@@ -24,11 +24,16 @@ namespace sphcast
      *
      * The mould wall particles carry the FEM temperature at their position
      * and the mould's conductivity there (set_wall_state(), once per
-     * coupling step); the thermal solver must treat their material as
-     * adiabatic, so that this module is the only path between melt and mould.
-     * Every pair is evaluated from both sides with bitwise opposite results:
-     * the heat a melt particle loses is exactly the heat booked on its wall
-     * partner, and accumulated_heat() hands that to the mould.
+     * coupling step); MeltMouldCoupling makes their material
+     * sph::ThermalWallType::coupled, so that this module is the only path
+     * between melt and mould. Each pair is evaluated once, with bitwise
+     * opposite results on its two particles: the heat a melt particle loses
+     * is exactly the heat booked on its wall partner, and accumulated_heat()
+     * hands that to the mould. The fluid melt's pairs are those the thermal
+     * solver's conduction pass met in its own neighbour scan
+     * (ThermalSolver::last_coupled_pairs()), and the melt's k(T) is the one
+     * it evaluated (ThermalSolver::last_conductivity()); only frozen melt
+     * is scanned here.
      *
      * Runs after the thermal solver's compute_rates() (it adds to the melt's
      * enthalpy_rate) and accumulates the wall heat with the same explicit
@@ -74,6 +79,7 @@ namespace sphcast
         heat.resize(end, 0.);
         k_wall.resize(end, 0.);
         normals.resize(end, sph::Vec<dim>());
+        mould_walls_valid_for = static_cast<std::size_t>(-1);
       }
 
       /**
@@ -149,6 +155,16 @@ namespace sphcast
       std::vector<double>                                rate;
       std::vector<double>                                heat;
       double                                             last_rate = 0.;
+      /// Mould wall particles, and the particle count they were found for
+      /// (renumbered() and load_state() invalidate them; walls keep their
+      /// kind, so only a renumbering or new particles change the list).
+      std::vector<std::uint32_t> mould_walls;
+      std::size_t mould_walls_valid_for = static_cast<std::size_t>(-1);
+      /// Per-thread rates of the last compute_rates() (kept to avoid an
+      /// allocation per step).
+      std::vector<double> thread_rate;
+      /// Frozen melt-mould wall pairs of the last compute_rates().
+      std::vector<sph::CoupledWallPair<dim>> frozen_pairs;
 
       template <class Kernel>
       void

@@ -135,7 +135,28 @@ namespace sphcast
       /// Wall at its temperature behind a heat-transfer coefficient.
       htc_wall,
       /// Takes no part in conduction.
-      adiabatic
+      adiabatic,
+      /// A wall whose exchange with the melt is evaluated elsewhere (the
+      /// melt-mould coupling): no heat here, its melt pairs handed over.
+      coupled_wall
+    };
+
+    /**
+     * A pair of a fluid melt particle and a coupled wall particle within
+     * the kernel support, as the conduction pass found it: the coupling
+     * evaluates its heat from these, without a neighbour scan of its own.
+     */
+    template <int dim>
+    struct CoupledWallPair
+    {
+      /// Index of the melt particle.
+      std::uint32_t melt;
+      /// Index of the wall particle.
+      std::uint32_t wall;
+      /// x_melt - x_wall [m].
+      Vec<dim> r;
+      /// |r| [m].
+      double distance;
     };
 
     /**
@@ -152,7 +173,10 @@ namespace sphcast
      *   distance along the local wall normal, estimated at i as the
      *   direction of `sum_j V_j grad_i W_ij` over those wall neighbours
      *   (exact for a plane wall, the bisector at a corner);
-     * - adiabatic walls not at all.
+     * - adiabatic walls not at all;
+     * - coupled walls not at all, but each pair of a fluid particle with
+     *   one is appended to @p coupled_pairs, in the cell list's order (the
+     *   same list for any thread count).
      * Each pair except the htc ones is evaluated once, from the particle
      * that comes first in the cell list's order (group by group, as the
      * flow loop), and adds +Q_ij to i and -Q_ij to j: half the kernel,
@@ -217,18 +241,21 @@ namespace sphcast
        * @param wall_heat_rate out: heat from each active particle into
        *                     fixed and htc walls [W]
        * @param gradient     out: grad T where wanted [K/m]
+       * @param coupled_pairs out (may be null when no role is
+       *                     coupled_wall): the fluid-coupled wall pairs
        */
       void
-      compute(const Particles<dim>            &particles,
-              const CellList<dim>             &cells,
-              const std::vector<ThermalRole>  &role,
-              const std::vector<double>       &conductivity,
-              const std::vector<double>       &kirchhoff,
-              const std::vector<double>       &wall_htc,
-              const std::vector<std::uint8_t> &want_gradient,
-              std::vector<double>             &heat_rate,
-              std::vector<double>             &wall_heat_rate,
-              std::vector<Vec<dim>>           &gradient) const;
+      compute(const Particles<dim>              &particles,
+              const CellList<dim>               &cells,
+              const std::vector<ThermalRole>    &role,
+              const std::vector<double>         &conductivity,
+              const std::vector<double>         &kirchhoff,
+              const std::vector<double>         &wall_htc,
+              const std::vector<std::uint8_t>   &want_gradient,
+              std::vector<double>               &heat_rate,
+              std::vector<double>               &wall_heat_rate,
+              std::vector<Vec<dim>>             &gradient,
+              std::vector<CoupledWallPair<dim>> *coupled_pairs = nullptr) const;
 
     private:
       double        h;
@@ -242,20 +269,23 @@ namespace sphcast
       mutable std::vector<double> thread_sums;
       /// V = m/rho of every particle [m^dim], scratch as thread_sums.
       mutable std::vector<double> volume;
+      /// Per-thread coupled pairs, concatenated in thread order.
+      mutable std::vector<std::vector<CoupledWallPair<dim>>> thread_pairs;
 
       template <class Kernel>
       void
-      compute_with(const Kernel                    &w,
-                   const Particles<dim>            &particles,
-                   const CellList<dim>             &cells,
-                   const std::vector<ThermalRole>  &role,
-                   const std::vector<double>       &conductivity,
-                   const std::vector<double>       &kirchhoff,
-                   const std::vector<double>       &wall_htc,
-                   const std::vector<std::uint8_t> &want_gradient,
-                   std::vector<double>             &heat_rate,
-                   std::vector<double>             &wall_heat_rate,
-                   std::vector<Vec<dim>>           &gradient) const;
+      compute_with(const Kernel                      &w,
+                   const Particles<dim>              &particles,
+                   const CellList<dim>               &cells,
+                   const std::vector<ThermalRole>    &role,
+                   const std::vector<double>         &conductivity,
+                   const std::vector<double>         &kirchhoff,
+                   const std::vector<double>         &wall_htc,
+                   const std::vector<std::uint8_t>   &want_gradient,
+                   std::vector<double>               &heat_rate,
+                   std::vector<double>               &wall_heat_rate,
+                   std::vector<Vec<dim>>             &gradient,
+                   std::vector<CoupledWallPair<dim>> *coupled_pairs) const;
     };
   } // namespace sph
 } // namespace sphcast

@@ -39,7 +39,12 @@ namespace sphcast
       heat_transfer_coefficient,
       /// The wall particles are a solid material (a chill, a mould) with
       /// their own enthalpy, conducting like the melt.
-      conducting
+      conducting,
+      /// A mould whose exchange with the melt a coupling module evaluates
+      /// (the FEM mould): the conduction sum takes no heat across it, but
+      /// hands over the pairs of fluid melt with these walls that its
+      /// neighbour scan visits (HeatConductionCleary1999::compute()).
+      coupled
     };
 
     /// The SPH kernel the conduction sum uses (the flow's kernel).

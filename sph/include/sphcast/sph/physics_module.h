@@ -16,6 +16,12 @@ namespace sphcast
   {
     struct SceneSettings;
 
+    /// Cell-list group of the fluid particles in StepContext::cells.
+    constexpr unsigned int fluid_cell_group = 0;
+    /// Cell-list group of every other particle (walls, frozen melt, inlet
+    /// buffer) in StepContext::cells.
+    constexpr unsigned int boundary_cell_group = 1;
+
     /**
      * What a physics module sees during one step: the particles, the cell
      * list built on their current positions (valid during compute_rates();

@@ -222,6 +222,30 @@ namespace sphcast
       void
       save_state(StateArchive &archive, const std::string &prefix) const;
 
+      /**
+       * Conductivity k(T, f_s) [W/(m K)] of every particle at the last
+       * compute_rates(), indexed like the particles; meaningful for active
+       * particles only. A module that runs after the thermal solver in the
+       * same step (the melt-mould exchange) reads the melt's k here instead
+       * of evaluating the property model again.
+       */
+      const std::vector<double> &
+      last_conductivity() const
+      {
+        return conductivity;
+      }
+
+      /**
+       * The pairs of fluid melt with coupled walls (ThermalWallType::coupled)
+       * that the last compute_rates() visited, in the cell list's order;
+       * empty without coupled walls.
+       */
+      const std::vector<CoupledWallPair<dim>> &
+      last_coupled_pairs() const
+      {
+        return coupled_pairs;
+      }
+
       /// Restore what save_state() stored, into a solver set up with the
       /// same settings, materials and wall types.
       void
@@ -244,13 +268,24 @@ namespace sphcast
       unsigned int        n_threads           = 0;
 
       // Scratch of the last compute_rates().
-      std::vector<ThermalRole>  roles;
-      std::vector<double>       conductivity;
-      std::vector<double>       kirchhoff;
-      std::vector<std::uint8_t> want_gradient;
-      std::vector<double>       heat_rate;
-      std::vector<double>       wall_heat;
-      std::vector<Vec<dim>>     gradient;
+      std::vector<ThermalRole>          roles;
+      std::vector<double>               conductivity;
+      std::vector<double>               kirchhoff;
+      std::vector<std::uint8_t>         want_gradient;
+      std::vector<double>               heat_rate;
+      std::vector<double>               wall_heat;
+      std::vector<Vec<dim>>             gradient;
+      std::vector<CoupledWallPair<dim>> coupled_pairs;
+
+      /// Whether any material's walls are ThermalWallType::coupled.
+      bool
+      any_coupled_wall() const
+      {
+        for (const ThermalWallType t : wall_types)
+          if (t == ThermalWallType::coupled)
+            return true;
+        return false;
+      }
 
       double
       content(const Particles<dim> &particles) const;
