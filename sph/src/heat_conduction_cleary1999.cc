@@ -116,32 +116,24 @@ namespace sphcast
       std::vector<Vec<dim>>             &gradient,
       std::vector<CoupledWallPair<dim>> *coupled_pairs) const
     {
+      const auto with_kernel = [&](const auto &w) {
+        compute_with(w,
+                     particles,
+                     cells,
+                     role,
+                     conductivity,
+                     kirchhoff,
+                     wall_htc,
+                     want_gradient,
+                     heat_rate,
+                     wall_heat_rate,
+                     gradient,
+                     coupled_pairs);
+      };
       if (kernel == ThermalKernel::cubic_spline_monaghan1992)
-        compute_with(CubicSplineKernel<dim>(h),
-                     particles,
-                     cells,
-                     role,
-                     conductivity,
-                     kirchhoff,
-                     wall_htc,
-                     want_gradient,
-                     heat_rate,
-                     wall_heat_rate,
-                     gradient,
-                     coupled_pairs);
+        with_kernel(CubicSplineKernel<dim>(h));
       else
-        compute_with(WendlandC2Kernel<dim>(h),
-                     particles,
-                     cells,
-                     role,
-                     conductivity,
-                     kirchhoff,
-                     wall_htc,
-                     want_gradient,
-                     heat_rate,
-                     wall_heat_rate,
-                     gradient,
-                     coupled_pairs);
+        with_kernel(WendlandC2Kernel<dim>(h));
     }
 
 
