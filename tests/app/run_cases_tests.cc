@@ -182,20 +182,24 @@ INSTANTIATE_TEST_SUITE_P(Input,
                                            "hpdc_die_2d",
                                            "hpdc_die_3d"));
 
-// In the 3D gravity pour every joule the melt loses goes into the sand
-// mould: the only other walls, the lid the cavity outline lays around the
-// inlet disc above the mould's top face, stand for the open cup and take
-// no heat, and a mould at the foundry's 20 °C loses none through its outer
-// faces. With the heat settings' default for other walls (H13 held at
-// 200 °C) the lid took 136 J in the first 25 ms against 0.23 J into the
-// sand, and froze buffer particles at 19 ms. 0.025 s: four coupling steps,
-// 800 SPH steps, ~15 s.
-TEST(RunCases, GravityPlate3dMeltLosesHeatOnlyToTheMould)
+// In the gravity pours every joule the melt loses goes into the sand
+// mould: the only other walls (the pouring basin on the cup and the lid
+// round the inlet, outside the mould's mesh) stand for the open cup and
+// take no heat, and a mould at the foundry's 20 °C loses none through its
+// outer faces. With the heat settings' default for other walls (H13 held at
+// 200 °C) the 3D lid took 136 J in the first 25 ms against 0.23 J into the
+// sand and froze buffer particles at 19 ms. 0.025 s: four coupling steps
+// (3D: 800 SPH steps, ~15 s).
+class GravityPlate : public ::testing::TestWithParam<const char *>
+{};
+
+TEST_P(GravityPlate, MeltLosesHeatOnlyToTheMould)
 {
-  const std::string dir = fresh_directory("case_gravity_plate_3d_heat");
-  const auto        r   = run_sphcast(
-    "run '" SPHCAST_SOURCE_DIR "/input/gravity_plate_3d.prm' --output out "
-    "--threads 1 --set 'Time/End time=0.025'",
+  const std::string name = GetParam();
+  const std::string dir  = fresh_directory("case_heat_" + name);
+  const auto        r    = run_sphcast(
+    "run '" SPHCAST_SOURCE_DIR "/input/" + name +
+      ".prm' --output out --threads 1 --set 'Time/End time=0.025'",
     dir);
   ASSERT_EQ(r.exit_status, 0) << r.out << r.err;
   const auto s = read_summary(dir + "/out");
@@ -205,8 +209,8 @@ TEST(RunCases, GravityPlate3dMeltLosesHeatOnlyToTheMould)
   const double into_mould  = l["interface_heat"].get<double>();
   EXPECT_LT(melt_change, 0.);
   EXPECT_GT(into_mould, 0.);
-  // What is left is the mould solve's round-off, ~1e-10 of its 9.3e4 J
-  // (4e-6 J against the melt's 0.23 J); the hot lid made it 136 J.
+  // What is left is the mould solve's round-off, ~1e-10 of its content
+  // (3D: 4e-6 J against the melt's 0.23 J); the hot lid made it 136 J.
   EXPECT_NEAR(-melt_change, into_mould, 1e-3 * std::abs(melt_change))
     << "melt change " << melt_change << " J, into the mould " << into_mould
     << " J, other walls and outer faces " << l["outer_loss"] << " J";
@@ -217,6 +221,11 @@ TEST(RunCases, GravityPlate3dMeltLosesHeatOnlyToTheMould)
   EXPECT_TRUE(s["solidification_start_s"].is_null())
     << s["solidification_start_s"];
 }
+
+INSTANTIATE_TEST_SUITE_P(Input,
+                         GravityPlate,
+                         ::testing::Values("gravity_plate_2d",
+                                           "gravity_plate_3d"));
 
 // The die under the melt only warms: its thermocouple 0.5 mm below the
 // cavity floor never drops below the initial 200 °C and ends above it.
