@@ -248,6 +248,29 @@ namespace sphcast
     }
 
     /**
+     * Call `f(path, number)` for every ParaView file of the series @p stem
+     * in @p directory (`stem_NNNNN.vtu`, `.pvtu` and the pieces
+     * `stem_NNNNN.RRRR.vtu` of a parallel output).
+     */
+    template <class F>
+    void
+    for_each_series_file(const std::string &directory,
+                         const std::string &stem,
+                         const F           &f)
+    {
+      const std::regex name(stem + "_([0-9]{5})(\\.[0-9]{4})?\\.p?vtu");
+      std::error_code  ec;
+      for (const auto &entry :
+           std::filesystem::directory_iterator(directory, ec))
+        {
+          std::smatch       m;
+          const std::string file = entry.path().filename().string();
+          if (std::regex_match(file, m, name))
+            f(entry.path(), static_cast<unsigned int>(std::stoul(m[1].str())));
+        }
+    }
+
+    /**
      * Remove the ParaView files of @p directory numbered @p first_unused or
      * higher: what a killed run wrote after its checkpoint, which the
      * restarted run writes again (and which would otherwise linger beside
@@ -258,17 +281,39 @@ namespace sphcast
                        const std::string &stem,
                        const unsigned int first_unused)
     {
-      const std::regex name(stem + "_([0-9]{5})(\\.[0-9]{4})?\\.p?vtu");
-      std::error_code  ec;
-      for (const auto &entry :
-           std::filesystem::directory_iterator(directory, ec))
-        {
-          std::smatch       m;
-          const std::string f = entry.path().filename().string();
-          if (std::regex_match(f, m, name) &&
-              std::stoul(m[1].str()) >= first_unused)
-            std::filesystem::remove(entry.path(), ec);
-        }
+      for_each_series_file(directory,
+                           stem,
+                           [&](const std::filesystem::path &path,
+                               const unsigned int           number) {
+                             std::error_code ec;
+                             if (number >= first_unused)
+                               std::filesystem::remove(path, ec);
+                           });
+    }
+
+    /**
+     * A restart that writes into another directory than the run it
+     * continues: copy the ParaView files of @p stem numbered below
+     * @p n_written (what the collection already lists, pieces of a
+     * parallel output included) from @p from, so that the new directory's
+     * series opens on its own. Files already there are kept.
+     */
+    void
+    copy_files_before(const std::string &from,
+                      const std::string &to,
+                      const std::string &stem,
+                      const unsigned int n_written)
+    {
+      namespace fs = std::filesystem;
+      std::error_code ec;
+      if (fs::equivalent(from, to, ec))
+        return;
+      for_each_series_file(
+        from, stem, [&](const fs::path &path, const unsigned int number) {
+          const fs::path target = fs::path(to) / path.filename();
+          if (number < n_written && !fs::exists(target))
+            fs::copy_file(path, target);
+        });
     }
 
     template <int dim>
@@ -708,6 +753,16 @@ namespace sphcast
         remove_files_after(out.directory(),
                            "mould",
                            static_cast<unsigned>(mould_records.size()));
+        const std::string saved_in =
+          run_checkpoint::run_directory_of(restart_file);
+        copy_files_before(saved_in,
+                          out.directory(),
+                          "particles",
+                          particle_output.n_outputs());
+        copy_files_before(saved_in,
+                          out.directory(),
+                          "mould",
+                          static_cast<unsigned>(mould_records.size()));
         get_rows(a, "run/csv/ledger", ledger);
         if (thermal_csv)
           get_rows(a, "run/csv/thermal", *thermal_csv);

@@ -318,6 +318,40 @@ TEST(Restart, KilledCoupledRunContinuesBitwise)
   EXPECT_EQ(run_sphcast("mould case.prm --restart full", dir).exit_status, 2);
 }
 
+// A restart into another directory carries the series over: every file
+// that its ParaView collections list is there (the snapshots written
+// before the checkpoint are copied from the first run's directory, which
+// stays as it was).
+TEST(Restart, IntoAnotherDirectoryListsOnlyFilesItHas)
+{
+  const std::string dir = fresh_directory("restart_elsewhere");
+  write_text(dir + "/case.prm", coupled_case(0.04, 0.01));
+  const auto first = run_sphcast(
+    "run case.prm --threads 1 --output first --set 'Time/End time=0.02'", dir);
+  ASSERT_EQ(first.exit_status, 0) << first.out << first.err;
+  const std::string first_pvd = slurp(dir + "/first/particles.pvd");
+  const auto        second =
+    run_sphcast("run case.prm --threads 1 --restart first --output second",
+                dir);
+  ASSERT_EQ(second.exit_status, 0) << second.out << second.err;
+  EXPECT_EQ(slurp(dir + "/first/particles.pvd"), first_pvd);
+  for (const char *collection : {"particles.pvd", "mould.pvd"})
+    {
+      const std::string text = slurp(dir + "/second/" + collection);
+      std::size_t       n = 0, at = 0;
+      while ((at = text.find("file=\"", at)) != std::string::npos)
+        {
+          at += 6;
+          const std::string f = text.substr(at, text.find('"', at) - at);
+          EXPECT_TRUE(std::filesystem::exists(dir + "/second/" + f))
+            << collection << " lists " << f;
+          ++n;
+        }
+      // The first run's snapshots (t = 0, 0.01, 0.02) and the second's.
+      EXPECT_GE(n, 4u) << text;
+    }
+}
+
 // A run that its health check stops (here a leak through the floor) keeps
 // the last checkpoint it wrote before the failure and says where it is.
 TEST(Restart, FailedRunKeepsTheLastGoodCheckpoint)
