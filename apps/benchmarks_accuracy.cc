@@ -315,34 +315,35 @@ namespace sphcast
         t.label_column = "check";
         t.columns      = {
                "passed", "value", "limit", "limit_is_minimum", "wall_time_s"};
-        {
-          // Issue 3's requirement, unchanged: this currently FAILS.
-          const Stopwatch watch;
-          const auto      f    = jet_into_gap(1e-3, 1.5e-3);
-          const double    wall = watch.seconds();
-          check(t, "hpdc_jet_gap/finite", f.finite ? 1. : 0., 1., wall, true);
-          check(t,
-                "hpdc_jet_gap/max_leaked_particles",
-                double(f.max_leaked),
-                0.,
-                wall);
-          check(t,
-                "hpdc_jet_gap/max_density_error",
-                f.max_density_error,
-                0.03,
-                wall);
-          check(t,
-                "hpdc_jet_gap/fluid_particle_steps_behind_baffle",
-                double(f.through_gap),
-                1.,
-                wall,
-                true);
-          check(t,
-                "hpdc_jet_gap/mass_ledger_error",
-                f.mass_ledger_error,
-                1e-12,
-                wall);
-        }
+        // Issue 3's requirements, unchanged, for two set-ups: the default
+        // (Adami walls, c0 = 10 v: FAILS, the water hammer alone is v/c0)
+        // and the Riemann wall pressure at c0 = 20 v (passes).
+        for (const bool riemann : {false, true})
+          {
+            const std::string name =
+              riemann ? "hpdc_jet_gap_zhang2017_c0_20v/" : "hpdc_jet_gap/";
+            const Stopwatch watch;
+            const auto      f    = riemann ?
+                                     jet_into_gap(1e-3,
+                                          1.5e-3,
+                                          sph::WallImpactPressure::zhang2017,
+                                          1000.) :
+                                     jet_into_gap(1e-3, 1.5e-3);
+            const double    wall = watch.seconds();
+            check(t, name + "finite", f.finite ? 1. : 0., 1., wall, true);
+            check(
+              t, name + "max_leaked_particles", double(f.max_leaked), 0., wall);
+            check(
+              t, name + "max_density_error", f.max_density_error, 0.03, wall);
+            check(t,
+                  name + "fluid_particle_steps_behind_baffle",
+                  double(f.through_gap),
+                  1.,
+                  wall,
+                  true);
+            check(
+              t, name + "mass_ledger_error", f.mass_ledger_error, 1e-12, wall);
+          }
         {
           const Stopwatch watch;
           const auto      f    = copper_chill_against_a356(3.);
@@ -415,9 +416,9 @@ namespace sphcast
                   true);
           }
         {
-          // Five times the test's 0.4 s (quick: 1.5 times): sloshing and
+          // The issue's 20 s (quick: 1.5 times the test's 0.4 s): sloshing and
           // impacts keep going, energy may only fall, no particle may leak.
-          const double      t_end = cl.quick ? 0.6 : 2.0;
+          const double      t_end = cl.quick ? 0.6 : 20.0;
           const Stopwatch   watch;
           const auto        f    = closed_tank_energy(20, t_end);
           const double      wall = watch.seconds();

@@ -282,6 +282,16 @@ namespace sphcast
                       "Adami2012",
                       Selection("Adami2012|Monaghan1994"),
                       "Wall model.");
+    prm.declare_entry(
+      "Wall impact pressure",
+      "None",
+      Selection("None|Zhang2017"),
+      "Adami2012 walls: None, the extrapolated wall pressure alone; "
+      "Zhang2017, plus the approach-speed part of the acoustic Riemann "
+      "solution between a melt particle and its mirror in the wall (Zhang, "
+      "Hu & Adams 2017, limiter beta = min(3 du, c0)): the water-hammer "
+      "pressure that stops fast particles at the wall (docs/casting_cases.md, "
+      "hpdc_die_3d).");
     prm.declare_entry("Slip",
                       "NoSlip",
                       Selection("NoSlip|FreeSlip"),
@@ -529,6 +539,9 @@ namespace sphcast
     s.boundary          = prm.get("Boundary") == "Adami2012" ?
                             sph::BoundaryModel::adami2012 :
                             sph::BoundaryModel::monaghan1994;
+    s.wall_impact_pressure = prm.get("Wall impact pressure") == "Zhang2017" ?
+                               sph::WallImpactPressure::zhang2017 :
+                               sph::WallImpactPressure::none;
     s.slip = prm.get("Slip") == "NoSlip" ? sph::SlipCondition::no_slip :
                                            sph::SlipCondition::free_slip;
     const std::string dd = prm.get("Density diffusion");

@@ -248,7 +248,10 @@ namespace sphcast
       }
 
       JetFigures
-      jet_into_gap(const double dp, const double t_end)
+      jet_into_gap(const double             dp,
+                   const double             t_end,
+                   const WallImpactPressure wall,
+                   const double             sound_speed)
       {
         SceneSettings s;
         s.dimension        = 2;
@@ -264,7 +267,9 @@ namespace sphcast
         in.radius      = 0.003;
         in.speed_table = {{0., 50.}};
         s.inlets.push_back(in);
-        s.materials[0] = FluidMaterial{2400., 1.3e-3};
+        s.materials[0]         = FluidMaterial{2400., 1.3e-3};
+        s.wall_impact_pressure = wall;
+        s.sound_speed          = sound_speed;
         Simulation<2> sim(s);
         JetFigures    f;
         while (sim.time() < t_end)

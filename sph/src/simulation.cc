@@ -993,7 +993,9 @@ namespace sphcast
       const std::size_t n       = p.n_particles();
       const bool        adami   = s.boundary == BoundaryModel::adami2012;
       const bool        no_slip = s.slip == SlipCondition::no_slip;
-      const ViscosityCleary1998<dim> cleary(xi, eta2);
+               const bool        wall_riemann =
+                 adami && s.wall_impact_pressure == WallImpactPressure::zhang2017;
+               const ViscosityCleary1998<dim> cleary(xi, eta2);
       const ViscosityMorris1997<dim> morris(eta2);
       const ViscosityModel           visc            = s.viscosity;
       const bool                     per_particle_mu = !p.viscosity.empty();
@@ -1100,7 +1102,35 @@ namespace sphcast
                 const double r2 = rn * rn;
                 if (adami)
                   {
-                    a -= (m0_i * (P_i + prr[j]) * F) * r;
+                    double c_w = P_i + prr[j];
+                    if (wall_riemann && rn > 0.)
+                      {
+                        // Zhang, Hu & Adams (2017, JCP 335): the wall
+                        // pair's pressure solves the acoustic Riemann
+                        // problem between i and the dummy particle j, whose
+                        // normal velocity mirrors i's about the wall's, so
+                        // u_L - u_R = 2 u_n with u_n i's approach speed
+                        // along r_j - r_i [m/s]. p* = p_mean + beta
+                        // rho_mean u_n, beta = min(3 (u_L - u_R), c0) their
+                        // low-dissipation limiter (off for separating
+                        // pairs). It enters as 2 (p* - p_mean)/(rho_i
+                        // rho_j): the water-hammer pressure that stops a
+                        // splash particle before the continuity equation
+                        // has compressed it (at 120 m/s along a die face
+                        // with 20 m/s into it, rho rose 0.5 %, not the
+                        // 5 % of u_n/c0, and the particle went 0.7 dp
+                        // past the face; docs/casting_cases.md).
+                        const double du =
+                          -2. * dot(v_i - p.velocity[j], r) / rn;
+                        if (du > 0.)
+                          {
+                            const double rho_j = p.density[j];
+                            const double beta  = std::min(3. * du, c0);
+                            c_w +=
+                              beta * 0.5 * (rho_i + rho_j) * du * ir_i / rho_j;
+                          }
+                      }
+                    a -= (m0_i * c_w * F) * r;
                     if (no_slip && mu_i > 0.)
                       {
                         const double   rho_j = p.density[j];
@@ -1630,6 +1660,9 @@ namespace sphcast
           names.push_back(s.boundary == BoundaryModel::adami2012 ?
                             "boundary_adami2012" :
                             "boundary_monaghan1994");
+          if (s.boundary == BoundaryModel::adami2012 &&
+              s.wall_impact_pressure == WallImpactPressure::zhang2017)
+            names.push_back("wall_riemann_pressure_zhang2017");
           if (s.density_diffusion == DensityDiffusion::molteni2009)
             names.push_back("delta_sph_molteni2009");
           else if (s.density_diffusion == DensityDiffusion::fourtakas2019)

@@ -182,24 +182,88 @@ TEST(FlowScene, GeometryInputErrors)
   EXPECT_THROW(Simulation<2> sim(neg), sphcast::InputError);
 }
 
+// A 4 x 4 dp blob of A356 shot at the floor of a tank, no gravity, c0 =
+// 400 m/s: head-on at 80 m/s, and grazing at 30 m/s into the floor with
+// 120 m/s along it (the splash of hpdc_die_3d). The extrapolated Adami
+// pressure alone stops it only once continuity has compressed it; the
+// Riemann wall pressure (Zhang, Hu & Adams 2017) answers the approach
+// speed at once. Measured (dp = 1 mm, 0.3 ms): closest approach of a melt
+// particle to the floor's surface -0.007 dp head-on and 0.067 dp grazing
+// with Adami alone, 0.563 and 0.568 dp with Zhang2017 (the lattice
+// position is 0.5 dp).
+TEST(FlowScene, WallImpactPressureZhang2017HoldsAFastBlobOffTheWall)
+{
+  const auto closest = [](const double             v_normal,
+                          const double             v_tangential,
+                          const WallImpactPressure wall) {
+    SceneSettings s;
+    s.dimension        = 2;
+    s.particle_spacing = 1e-3;
+    s.containers.push_back({Box{{0, 0, 0}, {0.04, 0.02, 0}}, false});
+    s.fluid_blocks.push_back(
+      FluidBlock{Box{{0.01, 0.004, 0}, {0.014, 0.008, 0}},
+                 0,
+                 {v_tangential, -v_normal, 0}});
+    s.materials[0]         = FluidMaterial{2400., 1.3e-3};
+    s.gravity              = {0, 0, 0};
+    s.sound_speed          = 400.;
+    s.n_threads            = 1;
+    s.wall_impact_pressure = wall;
+    Simulation<2> sim(s);
+    double        y_min = 1.;
+    std::size_t   leaks = 0;
+    while (sim.time() < 3e-4)
+      {
+        sim.step();
+        const auto &p = sim.particles();
+        for (std::size_t i = 0; i < p.n_particles(); ++i)
+          if (p.kind[i] == ParticleKind::fluid)
+            y_min = std::min(y_min, p.position[i][1]);
+        leaks = std::max(leaks, sim.diagnostics().n_leaked);
+      }
+    EXPECT_EQ(leaks, 0u);
+    return y_min / s.particle_spacing;
+  };
+  const double head_on = closest(80., 0., WallImpactPressure::zhang2017);
+  const double grazing = closest(30., 120., WallImpactPressure::zhang2017);
+  std::printf("  closest approach [dp]: head-on %.3f, grazing %.3f "
+              "(Zhang2017)\n",
+              head_on,
+              grazing);
+  EXPECT_GT(head_on, 0.4);
+  EXPECT_GT(grazing, 0.4);
+  // The same impacts without it come closer than a quarter spacing: the
+  // assertions above test the Riemann term, not the scene.
+  EXPECT_LT(closest(80., 0., WallImpactPressure::none), 0.25);
+  EXPECT_LT(closest(30., 120., WallImpactPressure::none), 0.25);
+  const auto names = [] {
+    SceneSettings s        = column(10, 0.1, 0.05, 1e-3);
+    s.wall_impact_pressure = WallImpactPressure::zhang2017;
+    return Simulation<2>(s).physics();
+  }();
+  EXPECT_NE(std::find(names.begin(),
+                      names.end(),
+                      "wall_riemann_pressure_zhang2017"),
+            names.end());
+}
+
 // HPDC-like hard case: a 50 m/s jet of A356 from a gate in the left wall
 // hits a baffle with a slot two spacings wide, an overflow (outlet) behind
-// the baffle. Requirements of the issue: no NaN, no particle through a wall
-// (leak count 0 at every step), density error < 3 %.
-// Measured (docs/verification.md "## SPH flow"): no NaN, the jet enters the
-// slot, but 1-2 particles end half a spacing inside a wall (the slot's exit
-// corner, the top wall after the splash) and the density error reaches 26 %
-// at the impact (water hammer rho c v: v/c0 = 10 % at c0 = 10 v). The solver
-// does not meet the leak and density requirements yet, so this test is
-// disabled rather than weakened: its assertions are the issue's, unchanged.
-// Run it with --gtest_also_run_disabled_tests; issue 3 stays open on it.
-// The scene is sph::reference::jet_into_gap (shared with `sphcast bench`,
-// whose stability suite reports it as FAIL).
-TEST(FlowScene, DISABLED_Jet50MetresPerSecondIntoGap)
+// the baffle (sph::reference::jet_into_gap, shared with `sphcast bench`).
+// The issue's requirements, unchanged: no NaN, no particle through a wall
+// (leak count 0 at every step), density error < 3 %. They hold with the
+// Riemann wall pressure and c0 = 20 v. Measured: 0 leaks, max |rho/rho0 -
+// 1| 1.45 % (Adami alone at this c0: 0 leaks, 3.87 %). At c0 = 10 v they
+// cannot: the jet front's water hammer alone compresses it by v/c0 = 10 %
+// (5.7 % with Zhang2017 walls; 8.2 % and 2 particles half a spacing into
+// the slot's exit corners with Adami alone, pulled in by the slot's
+// tension), docs/verification.md.
+TEST(FlowScene, Jet50MetresPerSecondIntoGapZhang2017Walls)
 {
-  const auto f = reference::jet_into_gap(1e-3, 1.5e-3);
-  std::printf("  jet: max leaks %zu, max density error %.3f, particle-steps "
-              "behind the baffle %zu\n",
+  const auto f =
+    reference::jet_into_gap(1e-3, 1.5e-3, WallImpactPressure::zhang2017, 1000.);
+  std::printf("  jet (Zhang2017, c0 1000): max leaks %zu, max density error "
+              "%.4f, particle-steps behind the baffle %zu\n",
               f.max_leaked,
               f.max_density_error,
               f.through_gap);

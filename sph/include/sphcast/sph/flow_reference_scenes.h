@@ -126,10 +126,14 @@ namespace sphcast
        * HPDC-like hard case: a 50 m/s jet of A356 from a 6 mm gate in the
        * left wall hits a baffle with a slot 2 mm wide, an outlet behind,
        * spacing @p dp [m], to @p t_end [s]. The requirement (issue 3): no
-       * NaN, no leak at any step, density error < 3 %.
+       * NaN, no leak at any step, density error < 3 %. @p wall: the wall's
+       * impact pressure; @p sound_speed: c0 [m/s], <= 0 the default 10 v.
        */
       JetFigures
-      jet_into_gap(double dp = 1e-3, double t_end = 1.5e-3);
+      jet_into_gap(double             dp    = 1e-3,
+                   double             t_end = 1.5e-3,
+                   WallImpactPressure wall  = WallImpactPressure::none,
+                   double             sound_speed = 0.);
     } // namespace reference
   }   // namespace sph
 } // namespace sphcast

@@ -35,6 +35,24 @@ namespace sphcast
       monaghan1994 ///< repulsive force from one layer of wall particles
     };
 
+    /**
+     * Whether the fluid-wall pressure of Adami walls responds to a melt
+     * particle's approach speed towards a wall particle.
+     */
+    enum class WallImpactPressure
+    {
+      /// The extrapolated pressure alone: a particle is stopped only once
+      /// the continuity equation has compressed it.
+      none,
+      /// Zhang, Hu & Adams (2017): the pair's pressure is the solution of
+      /// the acoustic Riemann problem between the particle and its
+      /// mirrored state in the wall, p* = p_mean + beta rho u_n (u_n the
+      /// approach speed, beta = min(3 u_n, c0) their low-dissipation
+      /// limiter, zero for separating pairs): the water-hammer pressure
+      /// that stops a particle at the wall.
+      zhang2017
+    };
+
     /// Tangential condition at walls (Adami 2012 only).
     enum class SlipCondition
     {
@@ -212,6 +230,9 @@ namespace sphcast
       /// Taylor-consistent d + 2 leaves the flow 13-16 % too fast.
       double           cleary_xi         = 0.;
       BoundaryModel    boundary          = BoundaryModel::adami2012;
+      /// Approach-speed (Riemann) part of the wall pressure (Adami 2012
+      /// only).
+      WallImpactPressure wall_impact_pressure = WallImpactPressure::none;
       SlipCondition    slip              = SlipCondition::no_slip;
       DensityDiffusion density_diffusion = DensityDiffusion::fourtakas2019;
       /// delta-SPH coefficient delta [-].
