@@ -31,6 +31,7 @@
 #include <sphcast/sph/heat_physics_module.h>
 #include <sphcast/sph/scene_geometry.h>
 #include <sphcast/sph/simulation.h>
+#include <tuple>
 #include <sstream>
 
 namespace sphcast
@@ -126,17 +127,9 @@ namespace sphcast
         if (!geometry)
           {
             geometry = std::make_unique<sph::SceneGeometry<dim>>(s, file);
-            lo       = geometry->lower();
-            hi       = geometry->upper();
-            if (sph_box_empty<dim>(s.domain))
-              for (int d = 0; d < dim; ++d)
-                {
-                  // The simulation's default domain: the geometry's box
-                  // grown by 10 % (plus the wall layers: larger still).
-                  const double m = 0.1 * (hi[d] - lo[d]);
-                  lo[d] -= m;
-                  hi[d] += m;
-                }
+            // The box the simulation's own count uses (with its wall
+            // layers: a thin plate's 10 % alone lay inside its walls).
+            std::tie(lo, hi) = sim.domain();
           }
         const auto &p = sim.particles();
         Worst       w;

@@ -1716,6 +1716,13 @@ namespace sphcast
     }
 
     template <int dim>
+    std::pair<Vec<dim>, Vec<dim>>
+    Simulation<dim>::domain() const
+    {
+      return {impl->domain_lo, impl->domain_hi};
+    }
+
+    template <int dim>
     double
     Simulation<dim>::sound_speed() const
     {

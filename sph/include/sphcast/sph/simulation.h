@@ -9,6 +9,7 @@
 #include <sphcast/sph/physics_module.h>
 #include <sphcast/sph/scene_settings.h>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sphcast
@@ -132,6 +133,14 @@ namespace sphcast
       /// Particle spacing dp [m].
       double
       particle_spacing() const;
+
+      /**
+       * Lower and upper corner of the box a fluid particle must stay in
+       * (the leak check) [m]: the scene's `domain`, or the geometry's box
+       * grown by 10 % plus the wall layers.
+       */
+      std::pair<Vec<dim>, Vec<dim>>
+      domain() const;
 
       /// Sound speed c0 in use [m/s].
       double
