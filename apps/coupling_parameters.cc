@@ -28,6 +28,15 @@ namespace sphcast
                       "crossed the interface during them is deposited on the "
                       "mould in one step.");
     prm.declare_entry(
+      "Maximum coupling step",
+      "0",
+      Double(0.),
+      "A coupling step also ends once it has lasted this long [s] (0: no "
+      "limit, Sub-steps SPH steps only). The explicit scheme holds the mould "
+      "temperature the melt sees for a whole step: keep it short against "
+      "the interface's response (sand behind h = 500 W/m^2K: ~3 s), "
+      "in particular once the melt rests and the SPH step is the heat's.");
+    prm.declare_entry(
       "Interfacial heat transfer coefficient",
       "inf",
       Anything(),
@@ -82,6 +91,7 @@ namespace sphcast
     coupling::CouplingSettings s;
     prm.enter_subsection("Coupling");
     s.sph_steps_per_coupling_step = prm.get_integer("Sub-steps");
+    s.max_coupling_step           = prm.get_double("Maximum coupling step");
     s.scheme                      = prm.get("Scheme") == "Implicit" ?
                                       coupling::CouplingScheme::implicit_fixed_point :
                                       coupling::CouplingScheme::explicit_staggered;

@@ -394,7 +394,12 @@ namespace sphcast
           }
 
       for (unsigned int k = 0; k < settings.sph_steps_per_coupling_step; ++k)
-        sim.step();
+        {
+          sim.step();
+          if (settings.max_coupling_step > 0. &&
+              sim.time() - t0 >= settings.max_coupling_step)
+            break;
+        }
       const double dt = sim.time() - t0;
 
       double melt_change = 0.;

@@ -182,6 +182,32 @@ INSTANTIATE_TEST_SUITE_P(Input,
                                            "hpdc_die_2d",
                                            "hpdc_die_3d"));
 
+// Coupling/Maximum coupling step ends a coupling step by its length as
+// well as by its K SPH steps: with K = 2 000 one coupling step outlasts the
+// whole 2 ms run; capped at 0.5 ms the run ends within a cap of its end.
+TEST(RunCases, CouplingStepEndsAtItsMaximumLength)
+{
+  const std::string dir = fresh_directory("run_max_coupling_step");
+  write_text(dir + "/case.prm", tiny_coupled_case(0.002));
+  const std::string run = "run case.prm --threads 1 --set "
+                          "'Coupling/Sub-steps=2000' --output ";
+  const auto uncapped = run_sphcast(run + "uncapped", dir);
+  ASSERT_EQ(uncapped.exit_status, 0) << uncapped.out << uncapped.err;
+  const auto capped = run_sphcast(
+    run + "capped --set 'Coupling/Maximum coupling step=0.0005'", dir);
+  ASSERT_EQ(capped.exit_status, 0) << capped.out << capped.err;
+  const auto a = read_summary(dir + "/uncapped");
+  const auto b = read_summary(dir + "/capped");
+  EXPECT_EQ(a["steps"].get<long>(), 2000);
+  EXPECT_GT(a["end_time_s"].get<double>(), 0.002);
+  EXPECT_LT(b["steps"].get<long>(), 2000);
+  EXPECT_GE(b["end_time_s"].get<double>(), 0.002);
+  // At most one SPH step (<< 0.5 ms) past a cap's end.
+  EXPECT_LT(b["end_time_s"].get<double>(), 0.002 + 0.0005);
+  EXPECT_LT(b["energy_ledger_J"]["max_step_relative_error"].get<double>(),
+            1e-10);
+}
+
 // In the gravity pours every joule the melt loses goes into the sand
 // mould: the only other walls (the pouring basin on the cup and the lid
 // round the inlet, outside the mould's mesh) stand for the open cup and

@@ -42,6 +42,16 @@ namespace sphcast
     {
       /// SPH steps per FEM step K [-].
       unsigned int sph_steps_per_coupling_step = 10;
+      /**
+       * Longest coupling step [s]: a step also ends once it has lasted this
+       * long (0: no limit, K steps only). The explicit scheme holds the
+       * mould temperature the melt sees for a whole step, so the step must
+       * stay short against the interface nodes' response time
+       * (capacity / conductance, ~3 s for sand behind h = 500); a resting,
+       * thermal-only melt takes the heat's step (~1e-2 s) and K = 200 of
+       * them would make a 2 s step.
+       */
+      double max_coupling_step = 0.;
       /// Interfacial heat-transfer coefficient h(t) [W/(m^2 K)]; empty:
       /// perfect contact (h = infinity).
       sph::TimeTable heat_transfer_coefficient;
