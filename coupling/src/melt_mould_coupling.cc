@@ -137,7 +137,22 @@ namespace sphcast
           thermal->solver().restart_ledger(p);
         }
 
-      mould.set_sample_points(samples);
+      // A wall particle outside the mould's mesh (beside a corner where
+      // the cavity meets the mould's outer face, e.g. under a pouring
+      // basin) reads the mould at the interface point that takes its heat:
+      // read at the nearest point of the mesh instead, it saw a cooler
+      // spot than the corner node its heat piled onto, which rose above
+      // the melt's temperature (877 C under 700 C melt, gravity_plate_2d).
+      const std::vector<unsigned int> outside =
+        mould.set_sample_points(samples);
+      if (!outside.empty())
+        {
+          for (const unsigned int s : outside)
+            for (int d = 0; d < dim; ++d)
+              samples[s][d] = points[interface_point_of_sample[s]][d];
+          mould.set_sample_points(samples);
+        }
+      n_samples_outside_mesh = outside.size();
 
       exchange_module =
         std::make_shared<MouldWallExchange<dim>>(thermal,

@@ -717,11 +717,9 @@ namespace sphcast
               where[i].local = owner[i] == rank;
               continue;
             }
+          outside.push_back(i);
           if (!allow_outside)
-            {
-              outside.push_back(i);
-              continue;
-            }
+            continue;
           // Outside the mesh: the nearest locally owned cell centre, then the
           // closest point of that cell.
           double best = std::numeric_limits<double>::max();
@@ -1915,7 +1913,7 @@ namespace sphcast
 
 
     template <int dim>
-    void
+    std::vector<unsigned int>
     MouldSolver<dim>::set_sample_points(const std::vector<Point> &points)
     {
       impl->sample_points.resize(points.size());
@@ -1924,6 +1922,7 @@ namespace sphcast
           impl->sample_points[i][d] = points[i][d];
       std::vector<unsigned int> outside;
       impl->samples = impl->locate(impl->sample_points, true, outside);
+      return outside;
     }
 
 

@@ -58,8 +58,8 @@ TEST(RunCases, TinyCoupledCastingCompletes)
   write_text(dir + "/case.prm", tiny_coupled_case(0.1));
   const auto r = run_sphcast("run case.prm --output out", dir);
   ASSERT_EQ(r.exit_status, 0) << r.out << r.err;
-  const std::string out = dir + "/out";
-  const auto        s   = read_summary(out);
+  const std::string        out  = dir + "/out";
+  const auto               s    = read_summary(out);
   std::vector<std::string> keys = common_summary_keys();
   for (const char *key : {"fill_time_s",
                           "fill_fraction_max",
@@ -189,12 +189,13 @@ TEST(RunCases, CouplingStepEndsAtItsMaximumLength)
 {
   const std::string dir = fresh_directory("run_max_coupling_step");
   write_text(dir + "/case.prm", tiny_coupled_case(0.002));
-  const std::string run = "run case.prm --threads 1 --set "
-                          "'Coupling/Sub-steps=2000' --output ";
-  const auto uncapped = run_sphcast(run + "uncapped", dir);
+  const std::string run      = "run case.prm --threads 1 --set "
+                               "'Coupling/Sub-steps=2000' --output ";
+  const auto        uncapped = run_sphcast(run + "uncapped", dir);
   ASSERT_EQ(uncapped.exit_status, 0) << uncapped.out << uncapped.err;
-  const auto capped = run_sphcast(
-    run + "capped --set 'Coupling/Maximum coupling step=0.0005'", dir);
+  const auto capped =
+    run_sphcast(run + "capped --set 'Coupling/Maximum coupling step=0.0005'",
+                dir);
   ASSERT_EQ(capped.exit_status, 0) << capped.out << capped.err;
   const auto a = read_summary(dir + "/uncapped");
   const auto b = read_summary(dir + "/capped");
@@ -205,6 +206,49 @@ TEST(RunCases, CouplingStepEndsAtItsMaximumLength)
   // At most one SPH step (<< 0.5 ms) past a cap's end.
   EXPECT_LT(b["end_time_s"].get<double>(), 0.002 + 0.0005);
   EXPECT_LT(b["energy_ledger_J"]["max_step_relative_error"].get<double>(),
+            1e-10);
+}
+
+// The mould never gets hotter than the melt. The tiny casting with its
+// cavity filled to 4 cm, above the mould's top face at 3 cm: the side wall
+// particles there lie outside the mesh, beside the corner where the cavity
+// meets the top face, and their heat goes to that corner's interface
+// point. Read at the nearest point of the mesh (a cooler spot than the
+// corner), they kept drawing heat and the corner rose to 784 °C under
+// 700 °C melt by 3 s; read at their interface point, 680 °C. Melt at rest
+// (thermal only), silica sand at 20 °C behind h = 2e4, 15 s, ~8 s.
+TEST(RunCases, MouldStaysBelowTheMeltBesideAnOpenTopCorner)
+{
+  const std::string dir = fresh_directory("run_max_principle_corner");
+  TinyCoupledCase   c;
+  c.end_time          = 15.;
+  c.output_interval   = 5.;
+  c.melt_temperature  = 700.;
+  c.mould_temperature = 20.;
+  c.htc               = 2e4;
+  std::string text    = tiny_coupled_case(c);
+  const auto  replace = [&](const std::string &from, const std::string &to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("Fluid boxes = 0.01,0.01 : 0.04,0.014",
+          "Fluid boxes = 0.01,0.01 : 0.04,0.04");
+  replace("Speed table = 0:0.3", "Speed table = 0:0");
+  replace("mould: h13_steel", "mould: silica_sand");
+  write_text(dir + "/case.prm", text);
+  const auto r =
+    run_sphcast("run case.prm --threads 1 --output out --set 'Flow/End "
+                "time=0.001' --set 'Coupling/Maximum coupling step=0.05'",
+                dir);
+  ASSERT_EQ(r.exit_status, 0) << r.out << r.err;
+  const auto s = read_summary(dir + "/out");
+  ASSERT_EQ(s["status"], "completed");
+  // The melt starts at 700 °C and only cools; the sand started at 20 °C.
+  EXPECT_LT(s["peak_mould_wall_temperature_C"].get<double>(), 700.)
+    << "at t = " << s["peak_mould_wall_time_s"];
+  EXPECT_GT(s["peak_mould_wall_temperature_C"].get<double>(), 300.);
+  EXPECT_LT(s["energy_ledger_J"]["max_step_relative_error"].get<double>(),
             1e-10);
 }
 
@@ -223,10 +267,10 @@ TEST_P(GravityPlate, MeltLosesHeatOnlyToTheMould)
 {
   const std::string name = GetParam();
   const std::string dir  = fresh_directory("case_heat_" + name);
-  const auto        r    = run_sphcast(
-    "run '" SPHCAST_SOURCE_DIR "/input/" + name +
-      ".prm' --output out --threads 1 --set 'Time/End time=0.025'",
-    dir);
+  const auto        r =
+    run_sphcast("run '" SPHCAST_SOURCE_DIR "/input/" + name +
+                  ".prm' --output out --threads 1 --set 'Time/End time=0.025'",
+                dir);
   ASSERT_EQ(r.exit_status, 0) << r.out << r.err;
   const auto s = read_summary(dir + "/out");
   ASSERT_EQ(s["status"], "completed");

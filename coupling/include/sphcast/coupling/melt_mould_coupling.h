@@ -184,6 +184,14 @@ namespace sphcast
         return n_other_walls;
       }
 
+      /// Number of mould wall particles outside the mould's mesh, which
+      /// read the mould at their interface point.
+      std::size_t
+      n_mould_walls_outside_mesh() const
+      {
+        return n_samples_outside_mesh;
+      }
+
       /**
        * Heat deposited into the mould through each interface point since
        * the start [J] (J/m in 2D), in the order of
@@ -287,7 +295,8 @@ namespace sphcast
       double              total_interface_heat = 0.;
       double              last_rate            = 0.;
       std::vector<double> heat_by_point;
-      std::size_t         n_other_walls = 0;
+      std::size_t         n_other_walls          = 0;
+      std::size_t         n_samples_outside_mesh = 0;
 
       // --- implicit scheme ---
       unsigned int  last_iteration_count      = 0;

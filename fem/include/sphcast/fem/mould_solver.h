@@ -155,9 +155,10 @@ namespace sphcast
        * that stand for the mould next to the melt) [m]. A point inside the
        * mould is evaluated where it lies; one outside (a wall particle a
        * fraction of a spacing beyond the mesh) at the nearest point of the
-       * nearest cell. Same on every rank; collective.
+       * nearest cell. Same on every rank; collective. Returns the indices
+       * of the points that lie outside the mesh.
        */
-      void
+      std::vector<unsigned int>
       set_sample_points(const std::vector<Point> &points);
 
       /// Mould temperature [K] at the sample points (current solution).
