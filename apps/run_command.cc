@@ -401,13 +401,9 @@ namespace sphcast
       if (heat.enabled)
         {
           heat_module = std::make_shared<sph::HeatPhysicsModule<dim>>(heat);
+          // The coupling makes the mould walls ThermalWallType::coupled:
+          // it is the only path between melt and mould.
           sim.add_module(heat_module);
-          // The coupling is the only path between melt and mould.
-          if (with_mould)
-            heat_module->solver().set_wall_type(
-              coupling_settings.mould_material,
-              sph::ThermalWallType::adiabatic,
-              0.);
         }
       std::unique_ptr<fem::MouldSolver<dim>>            mould;
       std::unique_ptr<coupling::MeltMouldCoupling<dim>> coupler;

@@ -55,12 +55,9 @@ namespace sphcast
 
         simulation  = std::make_unique<sph::Simulation<2>>(scene);
         heat_module = std::make_shared<sph::HeatPhysicsModule<2>>(heat);
-        // The solver exists once the module is added; the coupling is then
-        // the only path between melt and mould.
+        // The coupling makes the mould walls ThermalWallType::coupled: it
+        // is the only path between melt and mould.
         simulation->add_module(heat_module);
-        heat_module->solver().set_wall_type(cs.mould_material,
-                                            sph::ThermalWallType::adiabatic,
-                                            0.);
         // The coupling is serial in MPI: every rank runs the whole case.
         mould =
           std::make_unique<fem::MouldSolver<2>>(mould_settings, MPI_COMM_SELF);

@@ -60,7 +60,6 @@ namespace sphcast
         k_wall.assign(n, 0.);
       if (normals.size() != n)
         normals.assign(n, sph::Vec<dim>());
-      mould_walls_valid_for = static_cast<std::size_t>(-1);
     }
 
     template <int dim>
@@ -101,7 +100,6 @@ namespace sphcast
       permute(k_wall, old_index_of_new);
       permute(rate, old_index_of_new);
       permute(heat, old_index_of_new);
-      mould_walls_valid_for = static_cast<std::size_t>(-1);
     }
 
     template <int dim>
@@ -138,14 +136,6 @@ namespace sphcast
       if (k_melt.size() != n)
         throw std::logic_error("MouldWallExchange: runs after the thermal "
                                "solver's compute_rates()");
-      if (mould_walls_valid_for != n)
-        {
-          mould_walls.clear();
-          for (std::size_t i = 0; i < n; ++i)
-            if (is_mould_wall(p, i))
-              mould_walls.push_back(static_cast<std::uint32_t>(i));
-          mould_walls_valid_for = n;
-        }
 
       // Each melt-wall pair once: +Q to the melt particle, -Q to the wall
       // (bitwise opposite, so the ledger closes to round-off). The fluid
@@ -225,10 +215,13 @@ namespace sphcast
       // in the ladle, has no pairs.
       double total = 0.;
       for (std::size_t i = 0; i < n; ++i)
-        if (rate[i] != 0. && !is_mould_wall(p, i))
-          p.enthalpy_rate[i] += rate[i] / p.mass[i];
-      for (const std::uint32_t i : mould_walls)
-        total += rate[i];
+        if (rate[i] != 0.)
+          {
+            if (is_mould_wall(p, i))
+              total += rate[i];
+            else
+              p.enthalpy_rate[i] += rate[i] / p.mass[i];
+          }
       last_rate = total;
     }
 
@@ -263,7 +256,6 @@ namespace sphcast
       rate      = archive.reals(prefix + "rate");
       heat      = archive.reals(prefix + "heat");
       last_rate = archive.real(prefix + "last_rate");
-      mould_walls_valid_for = static_cast<std::size_t>(-1);
     }
 
     template class MouldWallExchange<2>;

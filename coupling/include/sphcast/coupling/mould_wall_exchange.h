@@ -79,7 +79,6 @@ namespace sphcast
         heat.resize(end, 0.);
         k_wall.resize(end, 0.);
         normals.resize(end, sph::Vec<dim>());
-        mould_walls_valid_for = static_cast<std::size_t>(-1);
       }
 
       /**
@@ -155,11 +154,6 @@ namespace sphcast
       std::vector<double>                                rate;
       std::vector<double>                                heat;
       double                                             last_rate = 0.;
-      /// Mould wall particles, and the particle count they were found for
-      /// (renumbered() and load_state() invalidate them; walls keep their
-      /// kind, so only a renumbering or new particles change the list).
-      std::vector<std::uint32_t> mould_walls;
-      std::size_t mould_walls_valid_for = static_cast<std::size_t>(-1);
       /// Per-thread rates of the last compute_rates() (kept to avoid an
       /// allocation per step).
       std::vector<double> thread_rate;
