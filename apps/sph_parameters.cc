@@ -292,6 +292,15 @@ namespace sphcast
       "Hu & Adams 2017, limiter beta = min(3 du, c0)): the water-hammer "
       "pressure that stops fast particles at the wall (docs/casting_cases.md, "
       "hpdc_die_3d).");
+    prm.declare_entry(
+      "Wall contact force",
+      "Monaghan1994",
+      Selection("Monaghan1994|None"),
+      "Adami2012 walls: Monaghan1994, a repulsion D ((r0/r)^12 - (r0/r)^4)/r "
+      "(D = 0.1 c0^2, r0 = 3/4 dp) from wall particles closer than r0, a "
+      "backstop for melt near a free surface that the wall pressure lets "
+      "creep onto the first wall row (docs/verification.md, closed tank); "
+      "None, the wall pressure alone.");
     prm.declare_entry("Slip",
                       "NoSlip",
                       Selection("NoSlip|FreeSlip"),
@@ -542,6 +551,9 @@ namespace sphcast
     s.wall_impact_pressure = prm.get("Wall impact pressure") == "Zhang2017" ?
                                sph::WallImpactPressure::zhang2017 :
                                sph::WallImpactPressure::none;
+    s.wall_contact_force = prm.get("Wall contact force") == "Monaghan1994" ?
+                             sph::WallContactForce::monaghan1994 :
+                             sph::WallContactForce::none;
     s.slip = prm.get("Slip") == "NoSlip" ? sph::SlipCondition::no_slip :
                                            sph::SlipCondition::free_slip;
     const std::string dd = prm.get("Density diffusion");

@@ -217,7 +217,9 @@ namespace sphcast
       }
 
       TankEnergyFigures
-      closed_tank_energy(const unsigned int n_per_width, const double t_end)
+      closed_tank_energy(const unsigned int     n_per_width,
+                         const double           t_end,
+                         const WallContactForce contact)
       {
         SceneSettings s;
         s.dimension        = 2;
@@ -225,22 +227,38 @@ namespace sphcast
         s.particle_spacing = a / n_per_width;
         s.containers.push_back({Box{{0, 0, 0}, {4 * a, 2 * a, 0}}, false});
         s.fluid_blocks.push_back({Box{{0, 0, 0}, {a, 2 * a, 0}}, 0, {}});
+        s.wall_contact_force = contact;
         Simulation<2> sim(s);
         const auto    d0 = sim.diagnostics();
-        const double  E0 =
-          d0.kinetic_energy + d0.potential_energy + d0.elastic_energy;
+        const double  E0 = d0.kinetic_energy + d0.potential_energy +
+                          d0.elastic_energy + d0.wall_contact_energy;
         TankEnergyFigures f;
         while (sim.time() < t_end)
           {
             sim.step();
             const auto   d = sim.diagnostics();
             const double change =
-              (d.kinetic_energy + d.potential_energy + d.elastic_energy - E0) /
+              (d.kinetic_energy + d.potential_energy + d.elastic_energy +
+               d.wall_contact_energy - E0) /
               E0;
             f.max_growth   = std::max(f.max_growth, change);
             f.final_change = change;
             f.max_kinetic  = std::max(f.max_kinetic, d.kinetic_energy / E0);
-            f.max_leaked   = std::max(f.max_leaked, d.n_leaked);
+            f.max_contact =
+              std::max(f.max_contact, d.wall_contact_energy / E0);
+            f.max_leaked = std::max(f.max_leaked, d.n_leaked);
+            const auto &p = sim.particles();
+            for (std::size_t i = 0; i < p.n_particles(); ++i)
+              if (p.kind[i] == ParticleKind::fluid)
+                {
+                  const Vec<2> &x = p.position[i];
+                  f.min_wall_distance =
+                    std::min({f.min_wall_distance,
+                              x[0] / s.particle_spacing,
+                              (4 * a - x[0]) / s.particle_spacing,
+                              x[1] / s.particle_spacing,
+                              (2 * a - x[1]) / s.particle_spacing});
+                }
           }
         f.n_particles = sim.particles().n_particles();
         f.n_steps     = sim.n_steps();

@@ -128,6 +128,8 @@ namespace sphcast
       double              mass_injected = 0., mass_removed = 0.;
       std::size_t         n_leaked     = 0;
       std::size_t         interactions = 0;
+      /// Energy held by the wall contact force at the last momentum pass [J].
+      double              wall_contact_energy = 0.;
       std::vector<double> arrival;
       std::size_t         fill_capacity = 0;
       // The fill region's lattice: first index and extent per direction,
@@ -1013,6 +1015,12 @@ namespace sphcast
       // scale), soft enough that its stiffness 8 D/r0^2 stays inside the
       // acoustic step.
       const double D = 0.1 * c0 * c0, r0 = dp;
+      // Contact backstop behind Adami walls (WallContactForce): the same
+      // repulsion with r0 = 3/4 dp.
+      const double r_contact =
+        adami && s.wall_contact_force == WallContactForce::monaghan1994 ?
+          0.75 * dp :
+          0.;
       inverse_density.resize(n);
       pressure_over_density2.resize(n);
       for (std::size_t i = 0; i < n; ++i)
@@ -1026,8 +1034,9 @@ namespace sphcast
       std::fill(p.acceleration.begin(), p.acceleration.end(), Vec<dim>());
       if (T > 1)
         thread_accelerations.assign(T * n, Vec<dim>());
-      std::size_t pairs = 0;
-#pragma omp parallel num_threads(T) reduction(+ : pairs)
+      std::size_t pairs          = 0;
+      double      contact_energy = 0.;
+#pragma omp parallel num_threads(T) reduction(+ : pairs, contact_energy)
       {
         Vec<dim> *acc = T > 1 ? thread_accelerations.data() +
                                   std::size_t(omp_get_thread_num()) * n :
@@ -1131,6 +1140,21 @@ namespace sphcast
                           }
                       }
                     a -= (m0_i * c_w * F) * r;
+                    // Walls only: inlet buffers travel with the melt, and
+                    // frozen melt turns solid beside liquid that may sit
+                    // closer than r0.
+                    if (rn < r_contact && rn > 0. &&
+                        p.kind[j] == ParticleKind::wall)
+                      {
+                        // Potential per unit mass D ((q^12 - 1)/12 -
+                        // (q^4 - 1)/4), q = r0/r: zero at r0, so the
+                        // force enters without a jump.
+                        const double q2 = r_contact * r_contact / r2,
+                                     q4 = q2 * q2, q12 = q4 * q4 * q4;
+                        a += (D * (q12 - q4) / r2) * r;
+                        contact_energy +=
+                          m_i * D * ((q12 - 1.) / 12. - (q4 - 1.) / 4.);
+                      }
                     if (no_slip && mu_i > 0.)
                       {
                         const double   rho_j = p.density[j];
@@ -1175,6 +1199,7 @@ namespace sphcast
             p.acceleration[i] += g;
           }
       interactions = pairs;
+      wall_contact_energy = contact_energy;
     }
 
     // Seed eq. (19): Shepard-normalised summation density over particles of
@@ -1629,6 +1654,7 @@ namespace sphcast
       r.kinetic_energy    = ke;
       r.potential_energy  = pe;
       r.elastic_energy    = ee;
+      r.wall_contact_energy = I.wall_contact_energy;
       r.mass_inside       = mass;
       r.mass_injected     = I.mass_injected;
       r.mass_removed      = I.mass_removed;
@@ -1663,6 +1689,9 @@ namespace sphcast
           if (s.boundary == BoundaryModel::adami2012 &&
               s.wall_impact_pressure == WallImpactPressure::zhang2017)
             names.push_back("wall_riemann_pressure_zhang2017");
+          if (s.boundary == BoundaryModel::adami2012 &&
+              s.wall_contact_force == WallContactForce::monaghan1994)
+            names.push_back("wall_contact_monaghan1994");
           if (s.density_diffusion == DensityDiffusion::molteni2009)
             names.push_back("delta_sph_molteni2009");
           else if (s.density_diffusion == DensityDiffusion::fourtakas2019)

@@ -76,6 +76,35 @@ TEST(FlowScene, ClosedTankEnergyNeverGrows)
   EXPECT_LT(f.max_growth, 1e-3);
 }
 
+// The closed tank's first leak without the contact backstop comes at 0.61 s:
+// melt running down the back wall with p of a few tens of Pa (near the free
+// surface, later in tension) creeps past the Adami wall's surface onto the
+// first wall row, where the kernel gradient vanishes. With the backstop
+// (WallContactForce::monaghan1994, r0 = 3/4 dp) no particle passes the
+// surface. The backstop also takes part of the load where the front hits the
+// far wall (it stores at most 3.9e-3 E0 there, against a kinetic energy
+// peak of 0.66 E0); the conserved sum includes what it stores.
+TEST(FlowScene, WallContactMonaghan1994KeepsMeltOffTheFirstWallRow)
+{
+  const auto with = reference::closed_tank_energy(20, 0.7);
+  const auto without =
+    reference::closed_tank_energy(20, 0.7, WallContactForce::none);
+  std::printf("  closed tank to 0.7 s: closest approach to the wall surface "
+              "%.3f dp with the backstop (contact energy <= %.1e E0, energy "
+              "growth %.1e), %.3f dp without (%zu leaked)\n",
+              with.min_wall_distance,
+              with.max_contact,
+              with.max_growth,
+              without.min_wall_distance,
+              without.max_leaked);
+  EXPECT_EQ(with.max_leaked, 0u);
+  EXPECT_GT(with.min_wall_distance, -0.1);
+  EXPECT_LT(with.max_contact, 1e-2);
+  EXPECT_LT(with.max_growth, 1e-3);
+  // The scene must exercise the failure the backstop is for.
+  EXPECT_LT(without.min_wall_distance, -0.3);
+}
+
 // Inlet emitting into an open tank with an outlet box: injected = inside +
 // removed, and the emitted mass equals rho0 Q t within one layer.
 TEST(FlowScene, InflowOutflowMassLedger)

@@ -88,9 +88,15 @@ namespace sphcast
       /// Figures of the closed-tank energy check.
       struct TankEnergyFigures
       {
-        /// Largest (E - E0)/E0 of kinetic + potential + Tait elastic
-        /// energy [-] and the largest KE / E0 [-].
+        /// Largest (E - E0)/E0 of kinetic + potential + Tait elastic +
+        /// wall contact energy [-] and the largest KE / E0 [-].
         double max_growth = 0., max_kinetic = 0.;
+        /// Largest wall contact energy / E0 [-].
+        double max_contact = 0.;
+        /// Smallest distance of a fluid particle to the tank's wall
+        /// surface over the run [dp]: 0.5 at rest on the lattice, negative
+        /// past the surface, -0.5 on the first wall row (a leak).
+        double min_wall_distance = 0.5;
         /// Final (E - E0)/E0 [-].
         double        final_change = 0.;
         std::size_t   max_leaked   = 0;
@@ -101,10 +107,13 @@ namespace sphcast
       /**
        * Dam break in a closed 4a x 2a tank (a = 0.05 m, column a x 2a,
        * a / @p n_per_width spacing) to @p t_end [s]: the energy may only
-       * fall (viscosity, delta-SPH).
+       * fall (viscosity, delta-SPH). @p contact: the wall contact force.
        */
       TankEnergyFigures
-      closed_tank_energy(unsigned int n_per_width, double t_end);
+      closed_tank_energy(unsigned int     n_per_width,
+                         double           t_end,
+                         WallContactForce contact =
+                           WallContactForce::monaghan1994);
 
       /// Figures of the HPDC jet into a thin gap.
       struct JetFigures

@@ -53,6 +53,28 @@ namespace sphcast
       zhang2017
     };
 
+    /**
+     * Short-range repulsion between a melt particle and an Adami wall
+     * particle, behind the wall pressure.
+     */
+    enum class WallContactForce
+    {
+      /// The wall pressure alone.
+      none,
+      /// Monaghan's (1994) repulsion, D ((r0/r)^12 - (r0/r)^4) / r with
+      /// D = 0.1 c0^2 and r0 = 3/4 dp, from a wall particle (not frozen
+      /// melt, not an inlet buffer) closer than r0:
+      /// a backstop that acts only where a particle has come within a
+      /// quarter spacing of the wall surface, which melt resting on a wall
+      /// (one spacing from the first wall row) never does. The Adami wall
+      /// repels only once continuity has compressed the particle; near a
+      /// free surface (p ~ 0, or a film in tension) it lets particles creep
+      /// onto the first wall row, where the kernel gradient vanishes.
+      /// A force from a potential: it stores energy, returned
+      /// (Diagnostics::wall_contact_energy), and creates none.
+      monaghan1994
+    };
+
     /// Tangential condition at walls (Adami 2012 only).
     enum class SlipCondition
     {
@@ -233,6 +255,8 @@ namespace sphcast
       /// Approach-speed (Riemann) part of the wall pressure (Adami 2012
       /// only).
       WallImpactPressure wall_impact_pressure = WallImpactPressure::none;
+      /// Backstop repulsion from Adami wall particles closer than 3/4 dp.
+      WallContactForce wall_contact_force = WallContactForce::monaghan1994;
       SlipCondition    slip              = SlipCondition::no_slip;
       DensityDiffusion density_diffusion = DensityDiffusion::fourtakas2019;
       /// delta-SPH coefficient delta [-].

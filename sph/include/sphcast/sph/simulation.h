@@ -24,6 +24,9 @@ namespace sphcast
       double kinetic_energy   = 0.;
       double potential_energy = 0.;
       double elastic_energy   = 0.;
+      /// Energy stored by the wall contact force (WallContactForce) at the
+      /// last force evaluation [J] (J/m in 2D); part of the conserved sum.
+      double wall_contact_energy = 0.;
       /// Fluid mass ledger [kg] (kg/m in 2D): injected = initial fluid plus
       /// inlet emission; injected = inside + removed to round-off.
       double mass_injected = 0.;
