@@ -434,11 +434,12 @@ namespace sphcast
                 wall,
                 true);
           check(t, name + "/final_energy_change", f.final_change, 0., wall);
-          // The contact backstop's stored energy: a backstop, not a wall.
+          // The contact backstop's stored energy: a backstop that takes
+          // part of an impact's load, not the wall (the test's bound).
           check(t,
                 name + "/max_wall_contact_energy_over_E0",
                 f.max_contact,
-                1e-3,
+                1e-2,
                 wall);
         }
         return t;

@@ -285,6 +285,12 @@ namespace sphcast
            const double                 radius2,
            F                           &f) const
       {
+        if constexpr (dim == 3)
+          if (!any_periodic)
+            {
+              scan_filtered(begin, end, p, self, x, radius2, f);
+              return;
+            }
         for (std::uint32_t k = begin; k < end; ++k)
           {
             const std::uint32_t j = sorted[k];
@@ -300,6 +306,56 @@ namespace sphcast
               }
             if (r2 < radius2 && j != self)
               f(static_cast<std::size_t>(j), r, std::sqrt(r2));
+          }
+      }
+
+      /**
+       * scan() in two passes: a branch-free filter of the candidates into a
+       * small buffer, then f on the hits in the same order. In 3D five of
+       * six candidates of the 27 cells lie outside the radius, and the test
+       * inside the physics loop mispredicts; filtering first gives 4-5 %
+       * of the whole step at 1.35e6 particles (docs/performance.md). In 2D
+       * (a third of the candidates are hits) it is 15 % slower, so 2D keeps
+       * the single pass.
+       */
+      template <class F>
+      void
+      scan_filtered(const std::uint32_t          begin,
+                    const std::uint32_t          end,
+                    const Vec<dim>              &p,
+                    const std::size_t            self,
+                    const std::vector<Vec<dim>> &x,
+                    const double                 radius2,
+                    F                           &f) const
+      {
+        constexpr std::uint32_t chunk = 64;
+        std::uint32_t           hit[chunk];
+        double                  hit_r2[chunk];
+        for (std::uint32_t k0 = begin; k0 < end; k0 += chunk)
+          {
+            const std::uint32_t k1    = std::min(end, k0 + chunk);
+            std::uint32_t       n_hit = 0;
+            for (std::uint32_t k = k0; k < k1; ++k)
+              {
+                const std::uint32_t j  = sorted[k];
+                double              r2 = 0;
+                for (int d = 0; d < dim; ++d)
+                  {
+                    const double rd = p[d] - x[j][d];
+                    r2 += rd * rd;
+                  }
+                hit[n_hit]    = j;
+                hit_r2[n_hit] = r2;
+                n_hit += (r2 < radius2) & (j != self);
+              }
+            for (std::uint32_t m = 0; m < n_hit; ++m)
+              {
+                const std::uint32_t j = hit[m];
+                Vec<dim>            r;
+                for (int d = 0; d < dim; ++d)
+                  r[d] = p[d] - x[j][d];
+                f(static_cast<std::size_t>(j), r, std::sqrt(hit_r2[m]));
+              }
           }
       }
 
