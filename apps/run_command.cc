@@ -31,8 +31,8 @@
 #include <sphcast/sph/heat_physics_module.h>
 #include <sphcast/sph/scene_geometry.h>
 #include <sphcast/sph/simulation.h>
-#include <tuple>
 #include <sstream>
+#include <tuple>
 
 namespace sphcast
 {
@@ -682,7 +682,10 @@ namespace sphcast
       unsigned long last_checkpoint_step = 0;
       double        last_checkpoint_wall = 0.;
       double        last_checkpoint_time = nan;
-      auto          save_run_state       = [&](StateArchive &a) {
+      // Until this run writes one, a restart's last good checkpoint is the
+      // one it started from, which may lie in another run's directory.
+      std::string last_checkpoint_file = checkpoint_file;
+      auto        save_run_state       = [&](StateArchive &a) {
         a.put_text("run/format", "sphcast run checkpoint 1");
         a.put_text("run/parameters", run_checkpoint::parameter_text(prm));
         {
@@ -800,6 +803,7 @@ namespace sphcast
           coupler->save_state(a);
         save_run_state(a);
         write_state_file(checkpoint_file, a);
+        last_checkpoint_file = checkpoint_file;
         last_checkpoint_time = sim.time();
         last_checkpoint_step = loop_steps;
         last_checkpoint_wall = progress.elapsed();
@@ -807,6 +811,7 @@ namespace sphcast
       if (restarting)
         {
           load_run_state(restart_state);
+          last_checkpoint_file = restart_file;
           last_checkpoint_time = sim.time();
           last_checkpoint_step = loop_steps;
           restart_state.clear();
@@ -934,11 +939,11 @@ namespace sphcast
               write_fields();
               out.flush_csv();
               // Past Flow/End time the melt rests and changes slowly.
-              const double interval =
-                rest_interval > 0. && scene.flow_end_time > 0. &&
-                    sim.time() >= scene.flow_end_time ?
-                  rest_interval :
-                  field_interval;
+              const double interval = rest_interval > 0. &&
+                                          scene.flow_end_time > 0. &&
+                                          sim.time() >= scene.flow_end_time ?
+                                        rest_interval :
+                                        field_interval;
               while (next_field <= sim.time())
                 next_field += interval;
             }
@@ -968,9 +973,11 @@ namespace sphcast
       else
         failure += std::isnan(last_checkpoint_time) ?
                      std::string("; no checkpoint was written") :
-                     "; the last good checkpoint is " + checkpoint_file +
+                     "; the last good checkpoint is " + last_checkpoint_file +
                        " (t = " + std::to_string(last_checkpoint_time) +
-                       " s; continue with --restart " + out.directory() + ")";
+                       " s; continue with --restart " +
+                       run_checkpoint::run_directory_of(last_checkpoint_file) +
+                       ")";
       progress.finish(sim.time(), sim.n_steps());
       loop_timer.switch_to(SectionTimer::section("output"));
       if (!non_finite)

@@ -551,9 +551,9 @@ namespace sphcast
     s.wall_impact_pressure = prm.get("Wall impact pressure") == "Zhang2017" ?
                                sph::WallImpactPressure::zhang2017 :
                                sph::WallImpactPressure::none;
-    s.wall_contact_force = prm.get("Wall contact force") == "Monaghan1994" ?
-                             sph::WallContactForce::monaghan1994 :
-                             sph::WallContactForce::none;
+    s.wall_contact_force   = prm.get("Wall contact force") == "Monaghan1994" ?
+                               sph::WallContactForce::monaghan1994 :
+                               sph::WallContactForce::none;
     s.slip = prm.get("Slip") == "NoSlip" ? sph::SlipCondition::no_slip :
                                            sph::SlipCondition::free_slip;
     const std::string dd = prm.get("Density diffusion");

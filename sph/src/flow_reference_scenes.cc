@@ -244,9 +244,8 @@ namespace sphcast
             f.max_growth   = std::max(f.max_growth, change);
             f.final_change = change;
             f.max_kinetic  = std::max(f.max_kinetic, d.kinetic_energy / E0);
-            f.max_contact =
-              std::max(f.max_contact, d.wall_contact_energy / E0);
-            f.max_leaked = std::max(f.max_leaked, d.n_leaked);
+            f.max_contact = std::max(f.max_contact, d.wall_contact_energy / E0);
+            f.max_leaked  = std::max(f.max_leaked, d.n_leaked);
             const auto &p = sim.particles();
             for (std::size_t i = 0; i < p.n_particles(); ++i)
               if (p.kind[i] == ParticleKind::fluid)

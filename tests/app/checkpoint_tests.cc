@@ -380,6 +380,45 @@ TEST(Restart, FailedRunKeepsTheLastGoodCheckpoint)
   EXPECT_EQ(last.integer("sph/steps") + 1, s["steps"].get<long>());
 }
 
+// A restart into another --output that fails before it writes a checkpoint
+// of its own names the checkpoint it started from, in the first run's
+// directory (it named a checkpoint.h5 in its own directory, which did not
+// exist: the 3D gravity pour's full fill).
+TEST(Restart, FailedRestartElsewhereNamesTheCheckpointItStartedFrom)
+{
+  const std::string dir = fresh_directory("restart_failed_elsewhere");
+  write_text(
+    dir + "/case.prm",
+    "set Dimension = 2\nset Case name = leak\n"
+    "subsection Time\n  set End time = 1\n  set Time step = 0.01\nend\n"
+    "subsection Output\n  set Interval = 0.5\n"
+    "  set Probe interval = 0.1\nend\n"
+    "subsection Geometry\n  set Particle spacing = 0.002\n"
+    "  set Container boxes = 0,0 : 0.04,0.04\n"
+    "  set Fluid boxes = 0,0 : 0.02,0.03\nend\n"
+    "subsection Flow\n  set Sound speed = 0.05\n"
+    "  set CFL acoustic = 0.5\n  set CFL force = 0.5\nend\n");
+  // Where the leak stops the whole run, then a first run to half of that.
+  const auto probe = run_sphcast("run case.prm --output probe", dir);
+  ASSERT_EQ(probe.exit_status, 1) << probe.out << probe.err;
+  const double t_fail = read_summary(dir + "/probe")["end_time_s"];
+  const auto   first =
+    run_sphcast("run case.prm --output first --set 'Time/End time=" +
+                  std::to_string(0.5 * t_fail) + "'",
+                dir);
+  ASSERT_EQ(first.exit_status, 0) << first.out << first.err;
+  const auto second =
+    run_sphcast("run case.prm --restart first --output second", dir);
+  EXPECT_EQ(second.exit_status, 1) << second.out << second.err;
+  const std::string f = read_summary(dir + "/second")["failure"];
+  EXPECT_NE(f.find("the last good checkpoint is first/checkpoint/"
+                   "checkpoint.h5"),
+            std::string::npos)
+    << f;
+  EXPECT_NE(f.find("continue with --restart first)"), std::string::npos) << f;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/second/checkpoint"));
+}
+
 // Issue 6: the implicit scheme on a flowing, pouring, solidifying scene.
 // Every coupling step redoes its SPH sub-steps and FEM step from a snapshot
 // until the mould temperatures the melt sees converge; the ledger still

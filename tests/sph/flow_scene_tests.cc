@@ -310,15 +310,15 @@ TEST(FlowScene, Jet50MetresPerSecondIntoGapZhang2017Walls)
 TEST(FlowScene, PairLoopsReproducibleForAThreadCount)
 {
   const auto run = [](const unsigned threads) {
-    SceneSettings s = column(20, 0.1, 0.1, 1e-3);
-    s.containers[0] = {Box{{0, 0, 0}, {0.3, 0.15, 0}}, false};
+    SceneSettings s       = column(20, 0.1, 0.1, 1e-3);
+    s.containers[0]       = {Box{{0, 0, 0}, {0.3, 0.15, 0}}, false};
     s.fluid_blocks[0].box = Box{{0, 0, 0}, {0.1, 0.1, 0}};
     s.n_threads           = threads;
     Simulation<2> sim(s);
     for (int k = 0; k < 60; ++k) // past two reorders
       sim.step();
     std::vector<std::pair<std::uint64_t, Vec<2>>> x;
-    const auto &p = sim.particles();
+    const auto                                   &p = sim.particles();
     for (std::size_t i = 0; i < p.n_particles(); ++i)
       x.emplace_back(p.id[i], p.position[i]);
     std::sort(x.begin(), x.end(), [](const auto &a, const auto &b) {
@@ -346,9 +346,9 @@ TEST(FlowScene, PairLoopsReproducibleForAThreadCount)
 // scene's maximum step, since no heat module limits it).
 TEST(FlowScene, FlowEndTimeLeavesTheMeltAtRest)
 {
-  SceneSettings s   = column(20, 0.05, 0.025, 0.5);
-  s.flow_end_time   = 0.02;
-  s.max_time_step   = 1e-3;
+  SceneSettings s = column(20, 0.05, 0.025, 0.5);
+  s.flow_end_time = 0.02;
+  s.max_time_step = 1e-3;
   Simulation<2> sim(s);
   double        dt_flow = 0.;
   while (sim.time() < s.flow_end_time)
@@ -359,9 +359,9 @@ TEST(FlowScene, FlowEndTimeLeavesTheMeltAtRest)
   // The first step at rest builds the cell list once more (and may reorder
   // the particles in memory); from then on nothing changes.
   EXPECT_EQ(sim.step(), s.max_time_step);
-  const auto             &p = sim.particles();
-  std::vector<Vec<2>>     x0(p.position.begin(), p.position.end());
-  std::vector<double>     rho0(p.density.begin(), p.density.end());
+  const auto         &p = sim.particles();
+  std::vector<Vec<2>> x0(p.position.begin(), p.position.end());
+  std::vector<double> rho0(p.density.begin(), p.density.end());
   for (int k = 0; k < 20; ++k)
     EXPECT_EQ(sim.step(), s.max_time_step);
   EXPECT_EQ(sim.diagnostics().max_speed, 0.);

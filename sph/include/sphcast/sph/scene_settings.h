@@ -242,23 +242,23 @@ namespace sphcast
       /// stop, velocities are zero and the run goes on thermal only (a
       /// filled casting solidifying, at the heat's step instead of the
       /// acoustic one); <= 0: the flow runs to the end.
-      double flow_end_time = 0.;
-      KernelType kernel       = KernelType::cubic_spline;
+      double     flow_end_time = 0.;
+      KernelType kernel        = KernelType::cubic_spline;
       /// Smoothing length over particle spacing h/dp [-].
       double         h_over_dp = 1.3;
       ViscosityModel viscosity = ViscosityModel::cleary1998;
       /// Cleary factor xi [-]; <= 0: the effective value measured with
       /// Poiseuille start-up at h = 1.3 dp, 4.6 (2D) and 5.6 (3D); the
       /// Taylor-consistent d + 2 leaves the flow 13-16 % too fast.
-      double           cleary_xi         = 0.;
-      BoundaryModel    boundary          = BoundaryModel::adami2012;
+      double        cleary_xi = 0.;
+      BoundaryModel boundary  = BoundaryModel::adami2012;
       /// Approach-speed (Riemann) part of the wall pressure (Adami 2012
       /// only).
       WallImpactPressure wall_impact_pressure = WallImpactPressure::none;
       /// Backstop repulsion from Adami wall particles closer than 3/4 dp.
       WallContactForce wall_contact_force = WallContactForce::monaghan1994;
-      SlipCondition    slip              = SlipCondition::no_slip;
-      DensityDiffusion density_diffusion = DensityDiffusion::fourtakas2019;
+      SlipCondition    slip               = SlipCondition::no_slip;
+      DensityDiffusion density_diffusion  = DensityDiffusion::fourtakas2019;
       /// delta-SPH coefficient delta [-].
       double delta = 0.1;
       /// Gravity [m/s^2].
