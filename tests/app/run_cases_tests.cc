@@ -125,17 +125,7 @@ TEST(RunCases, TinyCoupledCastingCompletes)
 TEST(RunCases, LeakOrNanStopsTheRunWithADiagnostic)
 {
   const std::string dir = fresh_directory("run_leak");
-  write_text(
-    dir + "/case.prm",
-    "set Dimension = 2\nset Case name = leak\n"
-    "subsection Time\n  set End time = 1\n  set Time step = 0.01\nend\n"
-    "subsection Output\n  set Interval = 0.5\n"
-    "  set Probe interval = 0.1\nend\n"
-    "subsection Geometry\n  set Particle spacing = 0.002\n"
-    "  set Container boxes = 0,0 : 0.04,0.04\n"
-    "  set Fluid boxes = 0,0 : 0.02,0.03\nend\n"
-    "subsection Flow\n  set Sound speed = 0.05\n"
-    "  set CFL acoustic = 0.5\n  set CFL force = 0.5\nend\n");
+  write_text(dir + "/case.prm", leaking_column_case());
   const auto r = run_sphcast("run case.prm --output out", dir);
   EXPECT_EQ(r.exit_status, 1) << r.out << r.err;
   const std::string out = dir + "/out";

@@ -1,5 +1,6 @@
 // The tiny coupled casting of the app tests (run_cases_tests.cc,
-// checkpoint_tests.cc): one prm text, its few differing settings named.
+// checkpoint_tests.cc): one prm text, its few differing settings named; and
+// the leaking column their failure tests share.
 #ifndef sphcast_tests_tiny_coupled_case_h
 #define sphcast_tests_tiny_coupled_case_h
 
@@ -82,6 +83,29 @@ namespace sphcast
         << "  subsection Linear solver\n    set Tolerance = 1e-13\n  end\n"
         << "end\n";
       return t.str();
+    }
+
+    /**
+     * A run that goes wrong: a 20 x 30 mm water column in a 40 mm tank with
+     * a sound speed of 0.05 m/s and 10 ms steps falls through the floor
+     * (the health check stops it within the 1 s end time). @p output_lines:
+     * extra lines for the Output section.
+     */
+    inline std::string
+    leaking_column_case(const std::string &output_lines = "")
+    {
+      return "set Dimension = 2\nset Case name = leak\n"
+             "subsection Time\n  set End time = 1\n  set Time step = "
+             "0.01\nend\n"
+             "subsection Output\n  set Interval = 0.5\n"
+             "  set Probe interval = 0.1\n" +
+             output_lines +
+             "end\n"
+             "subsection Geometry\n  set Particle spacing = 0.002\n"
+             "  set Container boxes = 0,0 : 0.04,0.04\n"
+             "  set Fluid boxes = 0,0 : 0.02,0.03\nend\n"
+             "subsection Flow\n  set Sound speed = 0.05\n"
+             "  set CFL acoustic = 0.5\n  set CFL force = 0.5\nend\n";
     }
   } // namespace testing
 } // namespace sphcast
