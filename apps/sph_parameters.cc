@@ -344,6 +344,14 @@ namespace sphcast
       "0",
       Integer(0),
       "Shepard density re-initialisation every this many steps; 0: never.");
+    prm.declare_entry(
+      "Interior summation interval",
+      "0",
+      Integer(0),
+      "Every this many steps, melt particles with a complete kernel support "
+      "(none near a free surface within 2h) take the summation density "
+      "sum m W: removes the volume a poured melt gains from its free-surface "
+      "history (docs/verification.md, fill tracking); 0: never.");
     prm.declare_entry("Reorder interval",
                       "25",
                       Integer(0),
@@ -570,6 +578,8 @@ namespace sphcast
     s.cfl_viscous  = prm.get_double("CFL viscous");
     s.max_time_step    = prm.get_double("Maximum time step");
     s.shepard_interval = prm.get_integer("Shepard interval");
+    s.interior_summation_interval =
+      prm.get_integer("Interior summation interval");
     s.reorder_interval = prm.get_integer("Reorder interval");
     s.n_threads        = prm.get_integer("Threads");
     prm.leave_subsection();

@@ -196,6 +196,8 @@ namespace sphcast
                  ++m)
               {
                 const double H = residual_h();
+                f.height.push_back(H);
+                f.height_time.push_back(height[m].first);
                 f.max_height_error =
                   std::max(f.max_height_error,
                            std::abs(H / height[m].second - 1.));

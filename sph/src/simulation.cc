@@ -197,6 +197,9 @@ namespace sphcast
       shepard(const Kernel &W);
       template <class Kernel>
       void
+      interior_summation(const Kernel &W);
+      template <class Kernel>
+      void
       update_probes(const Kernel &W);
       void
       renumber(const std::vector<std::uint32_t> &old_of_new);
@@ -783,11 +786,16 @@ namespace sphcast
           p.pressure[i] = eos[p.material[i]].pressure(p.density[i]);
       const bool shepard_now =
         s.shepard_interval > 0 && steps > 0 && steps % s.shepard_interval == 0;
+      const bool summation_now = s.interior_summation_interval > 0 &&
+                                 steps > 0 &&
+                                 steps % s.interior_summation_interval == 0;
       if (s.kernel == KernelType::cubic_spline)
         {
           const CubicSplineKernel<dim> W(h);
           if (shepard_now)
             shepard(W);
+          if (summation_now)
+            interior_summation(W);
           boundary_extrapolation(W);
           momentum_rates(W);
         }
@@ -796,6 +804,8 @@ namespace sphcast
           const WendlandC2Kernel<dim> W(h);
           if (shepard_now)
             shepard(W);
+          if (summation_now)
+            interior_summation(W);
           boundary_extrapolation(W);
           momentum_rates(W);
         }
@@ -1240,6 +1250,74 @@ namespace sphcast
       for (std::size_t i = 0; i < n; ++i)
         if (p.kind[i] == ParticleKind::fluid)
           p.pressure[i] = eos[p.material[i]].pressure(p.density[i]);
+    }
+
+    // See SceneSettings::interior_summation_interval. A particle is near
+    // a free surface when the kernel gradient of its neighbours' volumes,
+    // |sum_j V_j grad W_ij| h, exceeds 0.1 (zero inside a uniform melt at
+    // any spacing; the kernel sum falls by about a half over h at a free
+    // surface, so of the order of 0.5 on its row); it is interior when no
+    // melt particle within 2h is near a free surface, so its own support
+    // is complete whatever the threshold misses by a row.
+    template <int dim>
+    template <class Kernel>
+    void
+    Simulation<dim>::Implementation::interior_summation(const Kernel &W)
+    {
+      const std::size_t   n  = p.n_particles();
+      const auto         &x  = p.position;
+      const double        W0 = W.value(0.);
+      std::vector<double> rho_sum(n, 0.);
+      std::vector<char>   near_surface(n, 0);
+#pragma omp parallel for num_threads(n_threads) schedule(static)
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          if (p.kind[i] != ParticleKind::fluid)
+            continue;
+          double   sum = p.mass[i] * W0;
+          Vec<dim> grad;
+          cells.for_each_neighbour_in_group(
+            i,
+            0,
+            x,
+            support,
+            [&](const std::size_t j, const Vec<dim> &r, const double rn) {
+              sum += p.mass[j] * W.value(rn);
+              grad += (p.mass[j] / p.density[j] * W.gradient_factor(rn)) * r;
+            });
+          const double m_w = eos[p.material[i]].reference_density() * V0;
+          cells.for_each_neighbour_in_group(
+            i,
+            1,
+            x,
+            support,
+            [&](const std::size_t, const Vec<dim> &r, const double rn) {
+              sum += m_w * W.value(rn);
+              grad += (V0 * W.gradient_factor(rn)) * r;
+            });
+          rho_sum[i]      = sum;
+          near_surface[i] = norm(grad) * h > 0.1;
+        }
+#pragma omp parallel for num_threads(n_threads) schedule(static)
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          if (p.kind[i] != ParticleKind::fluid || near_surface[i])
+            continue;
+          bool interior = true;
+          cells.for_each_neighbour_in_group(
+            i,
+            0,
+            x,
+            support,
+            [&](const std::size_t j, const Vec<dim> &, const double) {
+              interior = interior && !near_surface[j];
+            });
+          if (interior)
+            {
+              p.density[i]  = rho_sum[i];
+              p.pressure[i] = eos[p.material[i]].pressure(p.density[i]);
+            }
+        }
     }
 
     template <int dim>
@@ -1700,6 +1778,8 @@ namespace sphcast
             names.push_back("gravity");
           if (s.shepard_interval > 0)
             names.push_back("shepard_reinitialisation");
+          if (s.interior_summation_interval > 0)
+            names.push_back("interior_summation_density");
           if (!s.inlets.empty())
             names.push_back("inflow");
           if (!s.outlets.empty())

@@ -42,6 +42,8 @@ TEST(FlowDamBreak, MartinMoyce2D)
                   f.front[k],
                   100. * f.front_error[k]);
     }
+  for (std::size_t k = 0; k < f.height.size(); ++k)
+    std::printf("  tau = %.2f: H = %.3f\n", f.height_time[k], f.height[k]);
   std::printf("  front error %+.1f .. %+.1f %%, late speed %.3f (M&M %.3f), "
               "height error max %.1f %% (%zu points)\n",
               100. * min_front_error,
@@ -54,5 +56,6 @@ TEST(FlowDamBreak, MartinMoyce2D)
   EXPECT_GT(min_front_error, -0.05);
   EXPECT_NEAR(f.speed_sph / f.speed_data, 1., 0.10);
   ASSERT_GE(f.n_height_points, 9u);
+  ASSERT_EQ(f.height.size(), f.n_height_points);
   EXPECT_LT(f.max_height_error, 0.05);
 }

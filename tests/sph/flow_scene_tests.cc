@@ -24,42 +24,63 @@ namespace
     s.materials[0] = FluidMaterial{1000., mu};
     return s;
   }
+
+  /**
+   * Settle a 0.1 m viscous column (0.5 Pa s) for 1 s; check p = rho g (H - y)
+   * below the top fifth (the free-surface layer carries the kernel
+   * deficiency) and that the spurious velocities die out.
+   */
+  void
+  check_hydrostatic_column(const unsigned int interior_summation_interval)
+  {
+    const double  H               = 0.1;
+    SceneSettings s               = column(40, H, 0.05, 0.5);
+    s.interior_summation_interval = interior_summation_interval;
+    Simulation<2> sim(s);
+    double        max_speed_late = 0.;
+    while (sim.time() < 1.0)
+      {
+        sim.step();
+        if (sim.time() > 0.5 && sim.n_steps() % 50 == 0)
+          max_speed_late =
+            std::max(max_speed_late, sim.diagnostics().max_speed);
+      }
+    const auto &p   = sim.particles();
+    double      e2  = 0.;
+    int         cnt = 0;
+    for (std::size_t i = 0; i < p.n_particles(); ++i)
+      if (p.kind[i] == ParticleKind::fluid && H - p.position[i][1] > 0.2 * H)
+        {
+          const double exact = 1000. * 9.81 * (H - p.position[i][1]);
+          e2 += std::pow((p.pressure[i] - exact) / exact, 2);
+          ++cnt;
+        }
+    const double rms = std::sqrt(e2 / cnt);
+    std::printf("  hydrostatic: rms relative pressure error %.4f, max speed "
+                "(t > 0.5 s) %.2e m/s\n",
+                rms,
+                max_speed_late);
+    EXPECT_LT(rms, 0.02);
+    // sqrt(g H) ~ 1 m/s is the scale of a real disturbance.
+    EXPECT_LT(max_speed_late, 5e-3);
+    EXPECT_EQ(sim.diagnostics().n_leaked, 0u);
+  }
 } // namespace
 
-// p = rho g (H - y) below the top fifth (the free-surface layer carries the
-// kernel deficiency) and the spurious velocities die out. A viscous liquid
-// (1 Pa s... 0.5 Pa s) damps the lattice's settling within the test's 1 s;
-// with water the same column keeps ~2 cm/s of settling noise for seconds.
+// A viscous liquid (0.5 Pa s) damps the lattice's settling within the
+// test's 1 s; with water the same column keeps ~2 cm/s of settling noise
+// for seconds.
 TEST(FlowScene, HydrostaticColumn2D)
 {
-  const double  H = 0.1;
-  Simulation<2> sim(column(40, H, 0.05, 0.5));
-  double        max_speed_late = 0.;
-  while (sim.time() < 1.0)
-    {
-      sim.step();
-      if (sim.time() > 0.5 && sim.n_steps() % 50 == 0)
-        max_speed_late = std::max(max_speed_late, sim.diagnostics().max_speed);
-    }
-  const auto &p   = sim.particles();
-  double      e2  = 0.;
-  int         cnt = 0;
-  for (std::size_t i = 0; i < p.n_particles(); ++i)
-    if (p.kind[i] == ParticleKind::fluid && H - p.position[i][1] > 0.2 * H)
-      {
-        const double exact = 1000. * 9.81 * (H - p.position[i][1]);
-        e2 += std::pow((p.pressure[i] - exact) / exact, 2);
-        ++cnt;
-      }
-  const double rms = std::sqrt(e2 / cnt);
-  std::printf(
-    "  hydrostatic: rms relative pressure error %.4f, max speed (t > 0.5 s) %.2e m/s\n",
-    rms,
-    max_speed_late);
-  EXPECT_LT(rms, 0.02);
-  // sqrt(g H) ~ 1 m/s is the scale of a real disturbance.
-  EXPECT_LT(max_speed_late, 5e-3);
-  EXPECT_EQ(sim.diagnostics().n_leaked, 0u);
+  check_hydrostatic_column(0);
+}
+
+// The same column with the interior summation density every 20 steps: the
+// interior's density then follows the particles' spacing instead of the
+// continuity equation, and the pressure must still be hydrostatic.
+TEST(FlowScene, HydrostaticColumn2DInteriorSummation)
+{
+  check_hydrostatic_column(20);
 }
 
 // Dam break in a closed tank: kinetic + potential + Tait elastic energy may

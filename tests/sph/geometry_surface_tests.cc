@@ -10,6 +10,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <sphcast/common/input_error.h>
+#include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
 #include <sphcast/sph/simulation.h>
 #include <sphcast/sph/surface_mesh.h>
 #include <string>
@@ -28,7 +29,7 @@ namespace
     // Each face: corner, two edge directions ordered so that e1 x e2 is the
     // outward normal.
     std::vector<Triangle> t;
-    auto face = [&](std::array<double, 3> o,
+    auto                  face = [&](std::array<double, 3> o,
                     std::array<double, 3> e1,
                     std::array<double, 3> e2) {
       std::array<double, 3> a = o, b, c, d;
@@ -117,15 +118,15 @@ namespace
 
   /// Fluid inside and walls outside of @p surface, walls within n_layers dp.
   void
-  check_fill(const Simulation<3>    &sim,
-             const SurfaceMesh<3>   &surface,
-             const double            expected_fluid,
-             const double            tolerance,
-             const char             *what)
+  check_fill(const Simulation<3>  &sim,
+             const SurfaceMesh<3> &surface,
+             const double          expected_fluid,
+             const double          tolerance,
+             const char           *what)
   {
-    const auto  &p      = sim.particles();
-    const double dp     = sim.particle_spacing();
-    const double layers = std::ceil(2. * sim.smoothing_length() / dp - 1e-9);
+    const auto  &p       = sim.particles();
+    const double dp      = sim.particle_spacing();
+    const double layers  = std::ceil(2. * sim.smoothing_length() / dp - 1e-9);
     std::size_t  n_fluid = 0, n_wall = 0, fluid_outside = 0, wall_inside = 0,
                 wall_far = 0;
     for (std::size_t i = 0; i < p.n_particles(); ++i)
@@ -258,20 +259,12 @@ TEST(GeometrySurface, OpenStlIsInputError)
 // round-off.
 TEST(GeometrySurface, CommittedCavitiesAreaAndVolume)
 {
-  const SurfaceMesh<2> g2(mesh("gravity_plate_2d_cavity.txt"),
-                          1.,
-                          {},
-                          0.01,
-                          "test",
-                          "Surface");
+  const SurfaceMesh<2> g2(
+    mesh("gravity_plate_2d_cavity.txt"), 1., {}, 0.01, "test", "Surface");
   const SurfaceMesh<2> h2(
     mesh("hpdc_die_2d_cavity.txt"), 1., {}, 0.01, "test", "Surface");
-  const SurfaceMesh<3> g3(mesh("gravity_plate_3d_cavity.stl"),
-                          1.,
-                          {},
-                          0.01,
-                          "test",
-                          "Surface");
+  const SurfaceMesh<3> g3(
+    mesh("gravity_plate_3d_cavity.stl"), 1., {}, 0.01, "test", "Surface");
   const SurfaceMesh<3> h3(
     mesh("hpdc_die_3d_cavity.stl"), 1., {}, 0.01, "test", "Surface");
   std::printf("  gravity 2D %.6f mm^2, hpdc 2D %.6f mm^2, gravity 3D %.6f "
@@ -337,11 +330,11 @@ TEST(GeometrySurface, AbsurdScaleIsInputErrorBeforeAllocating)
 }
 
 // A 2D box filled from an inlet in its lid: the fill fraction of the space
-// below the inlet does not fall while the pool rises and climbs from 0 to ~1, and each probe's arrival time
-// stays NaN while no fluid particle is within the kernel support of it and
-// is set between the first touch (a fluid particle within 2h) and the
-// covering of the probe (the fluid count within 2 dp reaching 80 % of the
-// lattice's).
+// below the inlet does not fall while the pool rises and climbs from 0 to ~1,
+// and each probe's arrival time stays NaN while no fluid particle is within the
+// kernel support of it and is set between the first touch (a fluid particle
+// within 2h) and the covering of the probe (the fluid count within 2 dp
+// reaching 80 % of the lattice's).
 TEST(GeometrySurface, FillFractionAndProbeArrival)
 {
   const double dp = 1e-3;
@@ -351,19 +344,19 @@ TEST(GeometrySurface, FillFractionAndProbeArrival)
   s.probes.push_back(Probe{"corner", {0.003, 0.017, 0}});
   Simulation<2> sim(s);
 
-  const auto &p       = sim.particles();
+  const auto  &p       = sim.particles();
   const double support = 2. * sim.smoothing_length();
   // Fluid particles within 2 dp of a point once it is covered: the disc's
   // area over dp^2.
-  const double lattice_near = M_PI * 4.;
-  const std::size_t   n_probes = s.probes.size();
+  const double        lattice_near = M_PI * 4.;
+  const std::size_t   n_probes     = s.probes.size();
   std::vector<double> touch(n_probes, NAN), cover(n_probes, NAN);
   // The particle-count measure: its drops are accounted for by particles
   // above the region (fill_fraction, the covered share, is tested below).
-  double              last_fill = sim.diagnostics().fill_mass_fraction,
-         max_drop = 0., max_drop_early = 0.;
+  double last_fill = sim.diagnostics().fill_mass_fraction, max_drop = 0.,
+         max_drop_early = 0.;
   EXPECT_EQ(last_fill, 0.);
-  std::size_t n_nan_ok = 0;
+  std::size_t n_nan_ok         = 0;
   double      unexplained_drop = 0.;
   while (sim.time() < 0.6 && sim.diagnostics().fill_mass_fraction < 0.95)
     {
@@ -387,13 +380,14 @@ TEST(GeometrySurface, FillFractionAndProbeArrival)
         {
           const double capacity = n_inside / fill;
           if (last_fill - fill > 0.)
-            unexplained_drop = std::max(
-              unexplained_drop, (last_fill - fill) * capacity - n_above);
+            unexplained_drop =
+              std::max(unexplained_drop,
+                       (last_fill - fill) * capacity - n_above);
         }
       if (fill < 0.6)
         max_drop_early = std::max(max_drop_early, last_fill - fill);
-      max_drop          = std::max(max_drop, last_fill - fill);
-      last_fill         = fill;
+      max_drop           = std::max(max_drop, last_fill - fill);
+      last_fill          = fill;
       const auto arrival = sim.probe_arrival_times();
       for (std::size_t k = 0; k < n_probes; ++k)
         {
@@ -541,4 +535,73 @@ TEST(GeometrySurface, InletFilledCavityReachesFullFrozenMeltCounts)
   EXPECT_EQ(frozen.fill_fraction, full.fill_fraction);
   EXPECT_EQ(frozen.fill_mass_fraction, full.fill_mass_fraction);
   EXPECT_EQ(frozen.mass_inside, full.mass_inside);
+}
+
+namespace
+{
+  /**
+   * Volume consistency of the poured box's settled melt at t = 0.2 s: the
+   * mean, over melt particles 3-17 mm across and 3-12 mm up (a full
+   * support, away from walls and the free surface), of the number density
+   * sum_j W_ij (every particle, self included) over the lattice's, divided
+   * by rho_i/rho0. 1: each particle takes the room m/rho says; below 1: the
+   * melt takes more.
+   */
+  double
+  poured_volume_consistency(const unsigned int interior_summation_interval)
+  {
+    const double  dp              = 1e-3;
+    SceneSettings s               = inlet_filled_box(dp, 0.03);
+    s.interior_summation_interval = interior_summation_interval;
+    Simulation<2> sim(s);
+    while (sim.time() < 0.2)
+      sim.step();
+    EXPECT_EQ(sim.diagnostics().n_leaked, 0u);
+    const CubicSplineKernel<2> W(sim.smoothing_length());
+    const double               support = 2. * sim.smoothing_length();
+    double                     lattice = 0.;
+    for (int a = -4; a <= 4; ++a)
+      for (int b = -4; b <= 4; ++b)
+        if (dp * std::hypot(a, b) < support)
+          lattice += W.value(dp * std::hypot(a, b));
+    const auto  &p    = sim.particles();
+    const double rho0 = s.materials[0].density;
+    double       sum  = 0.;
+    std::size_t  n    = 0;
+    for (std::size_t i = 0; i < p.n_particles(); ++i)
+      {
+        const Vec<2> &x = p.position[i];
+        if (p.kind[i] != ParticleKind::fluid || x[0] < 0.003 || x[0] > 0.017 ||
+            x[1] < 0.003 || x[1] > 0.012)
+          continue;
+        double w = 0.;
+        for (std::size_t j = 0; j < p.n_particles(); ++j)
+          {
+            const double r = norm(x - p.position[j]);
+            if (r < support)
+              w += W.value(r);
+          }
+        sum += (w / lattice) / (p.density[i] / rho0);
+        ++n;
+      }
+    EXPECT_GT(n, 100u);
+    return sum / n;
+  }
+} // namespace
+
+// The volume a poured melt gains (docs/verification.md, fill tracking): with
+// the continuity density alone the settled melt under the stream takes
+// about 7 % more room per particle than m/rho (measured 0.93); re-initialising
+// the interior particles by summation (SceneSettings::
+// interior_summation_interval) makes it consistent (measured 0.99).
+TEST(GeometrySurface, PouredMeltKeepsItsVolumeWithInteriorSummation)
+{
+  const double off = poured_volume_consistency(0);
+  const double on  = poured_volume_consistency(20);
+  std::printf("  room per particle over m/rho, inverted: continuity only "
+              "%.4f, interior summation every 20 steps %.4f\n",
+              off,
+              on);
+  EXPECT_LT(off, 0.97);
+  EXPECT_NEAR(on, 1., 0.015);
 }

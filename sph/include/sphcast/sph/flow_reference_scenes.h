@@ -64,6 +64,8 @@ namespace sphcast
         /// number of height points compared.
         double      max_height_error = 0.;
         std::size_t n_height_points  = 0;
+        /// Residual height H = h/(2a) at the data's tau = t sqrt(g/a) [-].
+        std::vector<double> height, height_time;
         /// Largest leak count seen at any step.
         std::size_t max_leaked = 0;
         /// Particles, steps.
@@ -110,10 +112,10 @@ namespace sphcast
        * fall (viscosity, delta-SPH). @p contact: the wall contact force.
        */
       TankEnergyFigures
-      closed_tank_energy(unsigned int     n_per_width,
-                         double           t_end,
-                         WallContactForce contact =
-                           WallContactForce::monaghan1994);
+      closed_tank_energy(
+        unsigned int     n_per_width,
+        double           t_end,
+        WallContactForce contact = WallContactForce::monaghan1994);
 
       /// Figures of the HPDC jet into a thin gap.
       struct JetFigures
@@ -139,9 +141,9 @@ namespace sphcast
        * impact pressure; @p sound_speed: c0 [m/s], <= 0 the default 10 v.
        */
       JetFigures
-      jet_into_gap(double             dp    = 1e-3,
-                   double             t_end = 1.5e-3,
-                   WallImpactPressure wall  = WallImpactPressure::none,
+      jet_into_gap(double             dp          = 1e-3,
+                   double             t_end       = 1.5e-3,
+                   WallImpactPressure wall        = WallImpactPressure::none,
                    double             sound_speed = 0.);
     } // namespace reference
   }   // namespace sph

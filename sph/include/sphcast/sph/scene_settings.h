@@ -278,6 +278,21 @@ namespace sphcast
       /// Shepard density re-initialisation (seed eq. 19) every this many
       /// steps; 0: never.
       unsigned int shepard_interval = 0;
+      /**
+       * Every this many steps, melt particles whose kernel support is
+       * complete (no particle near a free surface within 2h) take the
+       * summation density sum_j m_j W_ij over melt and boundary particles
+       * (boundaries weigh rho0 V0, as in the continuity equation); 0:
+       * never. Continuity tracks the change of that sum exactly, so
+       * rho - sum m W is a per-particle constant but for density
+       * diffusion and the time step: a particle that was at a free
+       * surface (the sides of a poured stream, a splash) keeps the
+       * deficit of its truncated support as an excess density once it is
+       * inside the melt, and the melt settles at p = 0 taking more room
+       * than m/rho0 (7 % in a poured cavity). Free-surface particles keep
+       * their continuity density (their sum is truncated).
+       */
+      unsigned int interior_summation_interval = 0;
       /// Renumber particles by cell every this many steps; 0: never.
       unsigned int reorder_interval = 25;
       /// Leak check every this many steps (diagnostic only).
