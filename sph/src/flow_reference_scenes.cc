@@ -205,7 +205,6 @@ namespace sphcast
             if (k == front.size() || front[k].first > T_end)
               break;
           }
-        f.n_height_points = m;
         if (k > 4)
           {
             // Front speed dZ/dT from T = 1.43 (index 3) to the last point.

@@ -51,11 +51,10 @@ TEST(FlowDamBreak, MartinMoyce2D)
               f.speed_sph,
               f.speed_data,
               100. * f.max_height_error,
-              f.n_height_points);
+              f.height.size());
   EXPECT_LT(max_front_error, 0.20);
   EXPECT_GT(min_front_error, -0.05);
   EXPECT_NEAR(f.speed_sph / f.speed_data, 1., 0.10);
-  ASSERT_GE(f.n_height_points, 9u);
-  ASSERT_EQ(f.height.size(), f.n_height_points);
+  ASSERT_GE(f.height.size(), 9u);
   EXPECT_LT(f.max_height_error, 0.05);
 }

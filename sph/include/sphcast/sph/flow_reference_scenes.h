@@ -60,11 +60,10 @@ namespace sphcast
         /// Late front speed dZ/dT from the 4th point to the last, SPH and
         /// data [-].
         double speed_sph = 0., speed_data = 0.;
-        /// Largest |H_sph / H_data - 1| of the residual height [-] and the
-        /// number of height points compared.
-        double      max_height_error = 0.;
-        std::size_t n_height_points  = 0;
-        /// Residual height H = h/(2a) at the data's tau = t sqrt(g/a) [-].
+        /// Largest |H_sph / H_data - 1| of the residual height [-].
+        double max_height_error = 0.;
+        /// Residual height H = h/(2a) at the data's tau = t sqrt(g/a) [-],
+        /// one entry per data point compared.
         std::vector<double> height, height_time;
         /// Largest leak count seen at any step.
         std::size_t max_leaked = 0;
