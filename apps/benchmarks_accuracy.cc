@@ -416,6 +416,41 @@ namespace sphcast
                   true);
           }
         {
+          // The 20 s of a resting water column (quick: 2 s) at the
+          // spacing of the viscous test's column (H/40; the 20 s test runs
+          // H/20): hydrostatic pressure, velocities that die out, no leak.
+          const double    t_end = cl.quick ? 2.0 : 20.0;
+          const Stopwatch watch;
+          const auto f = hydrostatic_column(40, 1e-3, t_end, 0, 0, cl.threads);
+          const double      wall = watch.seconds();
+          const std::string name =
+            "water_column_" + std::to_string(int(t_end * 10)) + "ds";
+          check(t, name + "/finite", f.finite ? 1. : 0., 1., wall, true);
+          check(
+            t, name + "/max_leaked_particles", double(f.max_leaked), 0., wall);
+          check(
+            t, name + "/rms_pressure_error", f.rms_pressure_error, 0.02, wall);
+          // Decay is the 20 s figure; 2 s is still the settling.
+          if (!cl.quick)
+            {
+              check(t,
+                    name + "/max_speed_second_half_over_early",
+                    f.max_speed_second_half / f.max_speed_early,
+                    0.1,
+                    wall);
+              check(t,
+                    name + "/max_speed_last_quarter_m_per_s",
+                    f.max_speed_last_quarter,
+                    1e-3,
+                    wall);
+              check(t,
+                    name + "/final_over_largest_kinetic_energy",
+                    f.final_kinetic / f.max_kinetic,
+                    1e-4,
+                    wall);
+            }
+        }
+        {
           // The 20 s (quick: 1.5 times the test's 0.4 s): sloshing and
           // impacts keep going, energy may only fall, no particle may leak.
           const double      t_end = cl.quick ? 0.6 : 20.0;
@@ -479,8 +514,8 @@ namespace sphcast
          fem_manufactured},
         {"stability",
          "hard cases: HPDC jet into a thin gap, copper chill (SPH; and "
-         "beside sand, coupled), 1 K freezing range, long closed dam "
-         "break: pass or fail with the figures",
+         "beside sand, coupled), 1 K freezing range, 20 s water column "
+         "at rest, long closed dam break: pass or fail with the figures",
          stability}};
     }
   } // namespace bench

@@ -217,6 +217,66 @@ namespace sphcast
         return f;
       }
 
+      HydrostaticFigures
+      hydrostatic_column(const unsigned int n,
+                         const double       mu,
+                         const double       t_end,
+                         const unsigned int interior_summation_interval,
+                         const unsigned int shepard_interval,
+                         const unsigned int threads)
+      {
+        const double  H = 0.1, rho0 = 1000.;
+        SceneSettings s;
+        s.dimension        = 2;
+        s.particle_spacing = H / n;
+        s.containers.push_back({Box{{0, 0, 0}, {0.05, 1.2 * H, 0}}, false});
+        s.fluid_blocks.push_back({Box{{0, 0, 0}, {0.05, H, 0}}, 0, {}});
+        s.materials[0]                = FluidMaterial{rho0, mu};
+        s.interior_summation_interval = interior_summation_interval;
+        s.shepard_interval            = shepard_interval;
+        s.n_threads                   = threads;
+        Simulation<2>      sim(s);
+        HydrostaticFigures f;
+        while (sim.time() < t_end)
+          {
+            sim.step();
+            const auto  &d = sim.diagnostics();
+            const double t = sim.time();
+            if (!std::isfinite(d.kinetic_energy))
+              {
+                f.finite = false;
+                break;
+              }
+            // The first 5 % is the lattice's release, not its settling.
+            if (t > 0.05 * t_end && t <= 0.1 * t_end)
+              f.max_speed_early = std::max(f.max_speed_early, d.max_speed);
+            if (t > 0.5 * t_end)
+              f.max_speed_second_half =
+                std::max(f.max_speed_second_half, d.max_speed);
+            if (t > 0.75 * t_end)
+              f.max_speed_last_quarter =
+                std::max(f.max_speed_last_quarter, d.max_speed);
+            f.max_kinetic   = std::max(f.max_kinetic, d.kinetic_energy);
+            f.final_kinetic = d.kinetic_energy;
+            f.max_leaked    = std::max(f.max_leaked, d.n_leaked);
+          }
+        const auto &p   = sim.particles();
+        double      e2  = 0.;
+        std::size_t cnt = 0;
+        for (std::size_t i = 0; i < p.n_particles(); ++i)
+          if (p.kind[i] == ParticleKind::fluid &&
+              H - p.position[i][1] > 0.2 * H)
+            {
+              const double exact = rho0 * 9.81 * (H - p.position[i][1]);
+              e2 += std::pow((p.pressure[i] - exact) / exact, 2);
+              ++cnt;
+            }
+        f.rms_pressure_error = cnt > 0 ? std::sqrt(e2 / cnt) : NAN;
+        f.n_particles        = p.n_particles();
+        f.n_steps            = sim.n_steps();
+        return f;
+      }
+
       TankEnergyFigures
       closed_tank_energy(const unsigned int     n_per_width,
                          const double           t_end,

@@ -1267,6 +1267,35 @@ namespace sphcast
       const std::size_t   n  = p.n_particles();
       const auto         &x  = p.position;
       const double        W0 = W.value(0.);
+      // V0 sum_j W_ij over the resting lattice is not exactly 1 (0.99995 in
+      // 2D, 0.9973 in 3D for the spline at h = 1.3 dp): dividing by it makes
+      // an undisturbed melt read rho0, where 0.27 % too little in 3D would
+      // be a tension of c0^2 rho0 0.0027 (2.6 kPa in the casting cases).
+      double lattice_sum = 0.;
+      {
+        const int R      = int(std::ceil(support / dp));
+        int       k[dim] = {};
+        for (int d = 0; d < dim; ++d)
+          k[d] = -R;
+        while (true)
+          {
+            double r2 = 0.;
+            for (int d = 0; d < dim; ++d)
+              r2 += double(k[d]) * k[d];
+            const double r = std::sqrt(r2) * dp;
+            if (r < support)
+              lattice_sum += V0 * W.value(r);
+            int d = 0;
+            for (; d < dim; ++d)
+              {
+                if (++k[d] <= R)
+                  break;
+                k[d] = -R;
+              }
+            if (d == dim)
+              break;
+          }
+      }
       std::vector<double> rho_sum(n, 0.);
       std::vector<char>   near_surface(n, 0);
 #pragma omp parallel for num_threads(n_threads) schedule(static)
@@ -1295,7 +1324,7 @@ namespace sphcast
               sum += m_w * W.value(rn);
               grad += (V0 * W.gradient_factor(rn)) * r;
             });
-          rho_sum[i]      = sum;
+          rho_sum[i]      = sum / lattice_sum;
           near_surface[i] = norm(grad) * h > 0.1;
         }
 #pragma omp parallel for num_threads(n_threads) schedule(static)

@@ -8,6 +8,7 @@
 #include <sphcast/common/input_error.h>
 #include <sphcast/sph/flow_reference_scenes.h>
 #include <sphcast/sph/simulation.h>
+#include <utility>
 
 using namespace sphcast::sph;
 
@@ -31,39 +32,19 @@ namespace
    * deficiency) and that the spurious velocities die out.
    */
   void
-  check_hydrostatic_column(const unsigned int interior_summation_interval)
+  check_hydrostatic_column(const unsigned int interior_summation_interval,
+                           const unsigned int shepard_interval = 0)
   {
-    const double  H               = 0.1;
-    SceneSettings s               = column(40, H, 0.05, 0.5);
-    s.interior_summation_interval = interior_summation_interval;
-    Simulation<2> sim(s);
-    double        max_speed_late = 0.;
-    while (sim.time() < 1.0)
-      {
-        sim.step();
-        if (sim.time() > 0.5 && sim.n_steps() % 50 == 0)
-          max_speed_late =
-            std::max(max_speed_late, sim.diagnostics().max_speed);
-      }
-    const auto &p   = sim.particles();
-    double      e2  = 0.;
-    int         cnt = 0;
-    for (std::size_t i = 0; i < p.n_particles(); ++i)
-      if (p.kind[i] == ParticleKind::fluid && H - p.position[i][1] > 0.2 * H)
-        {
-          const double exact = 1000. * 9.81 * (H - p.position[i][1]);
-          e2 += std::pow((p.pressure[i] - exact) / exact, 2);
-          ++cnt;
-        }
-    const double rms = std::sqrt(e2 / cnt);
+    const auto f = reference::hydrostatic_column(
+      40, 0.5, 1.0, interior_summation_interval, shepard_interval);
     std::printf("  hydrostatic: rms relative pressure error %.4f, max speed "
                 "(t > 0.5 s) %.2e m/s\n",
-                rms,
-                max_speed_late);
-    EXPECT_LT(rms, 0.02);
+                f.rms_pressure_error,
+                f.max_speed_second_half);
+    EXPECT_LT(f.rms_pressure_error, 0.02);
     // sqrt(g H) ~ 1 m/s is the scale of a real disturbance.
-    EXPECT_LT(max_speed_late, 5e-3);
-    EXPECT_EQ(sim.diagnostics().n_leaked, 0u);
+    EXPECT_LT(f.max_speed_second_half, 5e-3);
+    EXPECT_EQ(f.max_leaked, 0u);
   }
 } // namespace
 
@@ -75,12 +56,119 @@ TEST(FlowScene, HydrostaticColumn2D)
   check_hydrostatic_column(0);
 }
 
+// The 20 s, with water (1e-3 Pa s) instead of the damping liquid
+// above, at a spacing of H/20: the settling noise must die out by itself
+// (delta-SPH and the no-slip walls), the pressure stay hydrostatic, and
+// nothing may leak or blow up over the 189 000 steps.
+TEST(FlowScene, HydrostaticColumn2DWaterStaysAtRestFor20Seconds)
+{
+  const auto f = reference::hydrostatic_column(20, 1e-3, 20.);
+  std::printf("  water column, 20 s: rms pressure error %.4f; max speed "
+              "1-2 s %.2e, 10-20 s %.2e, 15-20 s %.2e m/s; kinetic energy "
+              "largest %.2e, final %.2e J/m\n",
+              f.rms_pressure_error,
+              f.max_speed_early,
+              f.max_speed_second_half,
+              f.max_speed_last_quarter,
+              f.max_kinetic,
+              f.final_kinetic);
+  EXPECT_TRUE(f.finite);
+  EXPECT_EQ(f.max_leaked, 0u);
+  EXPECT_LT(f.rms_pressure_error, 0.02);
+  // Velocities decay: the second half is an order of magnitude quieter than
+  // the settling, and what moves in the last quarter is three orders below
+  // sqrt(g H) ~ 1 m/s.
+  EXPECT_LT(f.max_speed_second_half, 0.1 * f.max_speed_early);
+  EXPECT_LT(f.max_speed_last_quarter, 1e-3);
+  EXPECT_LT(f.final_kinetic, 1e-4 * f.max_kinetic);
+}
+
 // The same column with the interior summation density every 20 steps: the
 // interior's density then follows the particles' spacing instead of the
 // continuity equation, and the pressure must still be hydrostatic.
 TEST(FlowScene, HydrostaticColumn2DInteriorSummation)
 {
   check_hydrostatic_column(20);
+}
+
+// Shepard's re-initialisation (seed eq. 19) every 20 steps: normalised by
+// the kernel sum of the volumes, the free surface keeps rho0 (a plain
+// summation there reads about half of it and would pull the top rows
+// down), so the column must stay hydrostatic and at rest.
+TEST(FlowScene, HydrostaticColumn2DShepard)
+{
+  check_hydrostatic_column(0, 20);
+}
+
+namespace
+{
+  /**
+   * Melt on the lattice filling a periodic box (no surface, no wall, no
+   * gravity), every particle's density raised 1 % by hand: one interior
+   * summation must bring every particle back to exactly rho0, the
+   * undisturbed lattice's number density being the rest density. Returns
+   * the largest |rho/rho0 - 1| and the share of particles reset.
+   */
+  SceneSettings
+  periodic_lattice(const int dim)
+  {
+    const double L = 0.01;
+    // From column(), whose materials GCC 12 does not misread as
+    // uninitialised (-Wmaybe-uninitialized on a fresh SceneSettings here).
+    SceneSettings s = column(10, L, L, 1e-3);
+    s.containers.clear();
+    s.fluid_blocks.clear();
+    s.dimension                   = dim;
+    s.gravity                     = {0, 0, 0};
+    s.sound_speed                 = 20.;
+    s.interior_summation_interval = 1;
+    const Point3 lo{0, 0, 0}, hi{L, L, dim == 3 ? L : 0.};
+    s.domain   = Box{lo, hi};
+    s.periodic = {true, true, dim == 3};
+    s.fluid_blocks.push_back({Box{lo, hi}, 0, {}});
+    return s;
+  }
+
+  template <int dim>
+  std::pair<double, double>
+  summation_on_a_resting_lattice()
+  {
+    const SceneSettings s = periodic_lattice(dim);
+    Simulation<dim>     sim(s);
+    const double        rho0 = s.materials[0].density;
+    auto               &p    = sim.particles();
+    for (std::size_t i = 0; i < p.n_particles(); ++i)
+      p.density[i] = 1.01 * rho0;
+    sim.step();
+    sim.step();
+    double      worst = 0.;
+    std::size_t reset = 0;
+    for (std::size_t i = 0; i < p.n_particles(); ++i)
+      {
+        worst = std::max(worst, std::abs(p.density[i] / rho0 - 1.));
+        reset += std::abs(p.density[i] / rho0 - 1.01) > 1e-3;
+      }
+    return {worst, double(reset) / p.n_particles()};
+  }
+} // namespace
+
+// V0 sum_j W_ij over the lattice is 0.99995 in 2D and 0.9973 in 3D: the
+// interior summation divides by it, so a resting melt reads rho0 (and not
+// 0.27 % less, a 2.6 kPa tension in the 3D casting cases).
+TEST(FlowScene, InteriorSummationReadsTheRestDensityOnAResting2DAnd3DLattice)
+{
+  const auto [worst2, reset2] = summation_on_a_resting_lattice<2>();
+  const auto [worst3, reset3] = summation_on_a_resting_lattice<3>();
+  std::printf("  reset 2D %.3f of the particles, largest |rho/rho0 - 1| "
+              "%.2e; 3D %.3f, %.2e\n",
+              reset2,
+              worst2,
+              reset3,
+              worst3);
+  EXPECT_EQ(reset2, 1.);
+  EXPECT_EQ(reset3, 1.);
+  EXPECT_LT(worst2, 1e-12);
+  EXPECT_LT(worst3, 1e-12);
 }
 
 // Dam break in a closed tank: kinetic + potential + Tait elastic energy may

@@ -540,8 +540,9 @@ TEST(GeometrySurface, InletFilledCavityReachesFullFrozenMeltCounts)
 namespace
 {
   /**
-   * Volume consistency of the poured box's settled melt at t = 0.2 s: the
-   * mean, over melt particles 3-17 mm across and 3-12 mm up (a full
+   * Volume consistency of the poured box's melt, poured for 0.1 s (26 mm
+   * of melt) and settled until t = 0.4 s: the mean, over melt particles
+   * 3-17 mm across and 3-12 mm up (a full
    * support, away from walls and the free surface), of the number density
    * sum_j W_ij (every particle, self included) over the lattice's, divided
    * by rho_i/rho0. 1: each particle takes the room m/rho says; below 1: the
@@ -553,8 +554,11 @@ namespace
     const double  dp              = 1e-3;
     SceneSettings s               = inlet_filled_box(dp, 0.03);
     s.interior_summation_interval = interior_summation_interval;
+    // Measured while the stream still fell, the figure swung by 0.1 with
+    // a 5e-5 change of the density; settled, it is steady to 1e-4.
+    s.inlets[0].speed_table = {{0., 0.5}, {0.1, 0.5}, {0.11, 0.}};
     Simulation<2> sim(s);
-    while (sim.time() < 0.2)
+    while (sim.time() < 0.4)
       sim.step();
     EXPECT_EQ(sim.diagnostics().n_leaked, 0u);
     const CubicSplineKernel<2> W(sim.smoothing_length());
@@ -591,9 +595,9 @@ namespace
 
 // The volume a poured melt gains (docs/verification.md, fill tracking): with
 // the continuity density alone the settled melt under the stream takes
-// about 7 % more room per particle than m/rho (measured 0.93); re-initialising
+// about 7 % more room per particle than m/rho (measured 0.929); re-initialising
 // the interior particles by summation (SceneSettings::
-// interior_summation_interval) makes it consistent (measured 0.99).
+// interior_summation_interval) makes it consistent (measured 1.0000).
 TEST(GeometrySurface, PouredMeltKeepsItsVolumeWithInteriorSummation)
 {
   const double off = poured_volume_consistency(0);
@@ -603,5 +607,5 @@ TEST(GeometrySurface, PouredMeltKeepsItsVolumeWithInteriorSummation)
               off,
               on);
   EXPECT_LT(off, 0.97);
-  EXPECT_NEAR(on, 1., 0.015);
+  EXPECT_NEAR(on, 1., 0.005);
 }

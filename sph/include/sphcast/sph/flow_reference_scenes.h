@@ -86,6 +86,41 @@ namespace sphcast
                              double             T_end   = 3.,
                              unsigned int       threads = 0);
 
+      /// Figures of a settling hydrostatic column.
+      struct HydrostaticFigures
+      {
+        /// rms of (p - rho0 g (H - y)) / (rho0 g (H - y)) over the fluid
+        /// below the top fifth at the end [-].
+        double rms_pressure_error = 0.;
+        /// Largest particle speed in the first tenth of the run (after
+        /// its first 5 %), over its second half and over its last quarter
+        /// [m/s].
+        double max_speed_early = 0., max_speed_second_half = 0.,
+               max_speed_last_quarter = 0.;
+        /// Largest and final kinetic energy [J/m].
+        double        max_kinetic = 0., final_kinetic = 0.;
+        bool          finite      = true;
+        std::size_t   max_leaked  = 0;
+        std::size_t   n_particles = 0;
+        unsigned long n_steps     = 0;
+      };
+
+      /**
+       * A column of liquid 0.1 m high and 0.05 m wide, 0.1 / @p n spacing,
+       * of dynamic viscosity @p mu [Pa s] (rho0 = 1000 kg/m^3) in a tank
+       * 0.12 m high, settling from the lattice for @p t_end [s]: the
+       * pressure must become hydrostatic and the velocities die out.
+       * @p interior_summation_interval and @p shepard_interval:
+       * SceneSettings'; @p threads OpenMP threads (0: the default).
+       */
+      HydrostaticFigures
+      hydrostatic_column(unsigned int n,
+                         double       mu,
+                         double       t_end,
+                         unsigned int interior_summation_interval = 0,
+                         unsigned int shepard_interval            = 0,
+                         unsigned int threads                     = 0);
+
       /// Figures of the closed-tank energy check.
       struct TankEnergyFigures
       {
