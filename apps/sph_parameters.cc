@@ -345,6 +345,13 @@ namespace sphcast
       Integer(0),
       "Shepard density re-initialisation every this many steps; 0: never.");
     prm.declare_entry(
+      "Variable smoothing length",
+      "false",
+      Bool(),
+      "Seed eq. 20: h_i = h0 (rho0/rho_i)^(1/d), pairs at (h_i + h_j)/2 "
+      "(the flow's sums; heat keeps h0). Weakly compressible melt changes "
+      "h by well under 1 %; off keeps h = h0.");
+    prm.declare_entry(
       "Interior summation interval",
       "0",
       Integer(0),
@@ -580,8 +587,9 @@ namespace sphcast
     s.shepard_interval = prm.get_integer("Shepard interval");
     s.interior_summation_interval =
       prm.get_integer("Interior summation interval");
-    s.reorder_interval = prm.get_integer("Reorder interval");
-    s.n_threads        = prm.get_integer("Threads");
+    s.variable_smoothing_length = prm.get_bool("Variable smoothing length");
+    s.reorder_interval          = prm.get_integer("Reorder interval");
+    s.n_threads                 = prm.get_integer("Threads");
     prm.leave_subsection();
     if (!s.flow_enabled && s.sound_speed > 0.)
       throw InputError(file,

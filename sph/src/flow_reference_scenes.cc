@@ -130,12 +130,30 @@ namespace sphcast
       template double
       channel_l2_error(const Simulation<3> &, bool);
 
+      SceneSettings
+      periodic_melt_box(const int dim, const int n)
+      {
+        const double  dp = 1e-3, L = n * dp;
+        SceneSettings s;
+        s.dimension        = dim;
+        s.particle_spacing = dp;
+        s.gravity          = {0, 0, 0};
+        s.sound_speed      = 20.;
+        s.materials[0]     = FluidMaterial{1000., 1e-3};
+        const Point3 lo{0, 0, 0}, hi{L, L, dim == 3 ? L : 0.};
+        s.domain   = Box{lo, hi};
+        s.periodic = {true, true, dim == 3};
+        s.fluid_blocks.push_back({Box{lo, hi}, 0, {}});
+        return s;
+      }
+
       DamBreakFigures
       martin_moyce_dam_break(const unsigned int n_per_width,
                              const std::string &front_csv,
                              const std::string &height_csv,
                              const double       T_end,
-                             const unsigned int threads)
+                             const unsigned int threads,
+                             const bool         variable_smoothing_length)
       {
         const double a = 0.05715, g = 9.81, dp = a / n_per_width;
         const auto   front  = read_pairs(front_csv);
@@ -150,7 +168,8 @@ namespace sphcast
           s.n_threads = threads;
         s.containers.push_back({Box{{0, 0, 0}, {7 * a, 3 * a, 0}}, false});
         s.fluid_blocks.push_back({Box{{0, 0, 0}, {a, 2 * a, 0}}, 0, {}});
-        s.materials[0] = FluidMaterial{1000., 1e-3};
+        s.materials[0]              = FluidMaterial{1000., 1e-3};
+        s.variable_smoothing_length = variable_smoothing_length;
         Simulation<2> sim(s);
         const auto   &p = sim.particles();
 
@@ -223,7 +242,8 @@ namespace sphcast
                          const double       t_end,
                          const unsigned int interior_summation_interval,
                          const unsigned int shepard_interval,
-                         const unsigned int threads)
+                         const unsigned int threads,
+                         const bool         variable_smoothing_length)
       {
         const double  H = 0.1, rho0 = 1000.;
         SceneSettings s;
@@ -235,6 +255,7 @@ namespace sphcast
         s.interior_summation_interval = interior_summation_interval;
         s.shepard_interval            = shepard_interval;
         s.n_threads                   = threads;
+        s.variable_smoothing_length   = variable_smoothing_length;
         Simulation<2>      sim(s);
         HydrostaticFigures f;
         while (sim.time() < t_end)
@@ -280,7 +301,8 @@ namespace sphcast
       TankEnergyFigures
       closed_tank_energy(const unsigned int     n_per_width,
                          const double           t_end,
-                         const WallContactForce contact)
+                         const WallContactForce contact,
+                         const bool             variable_smoothing_length)
       {
         SceneSettings s;
         s.dimension        = 2;
@@ -288,7 +310,8 @@ namespace sphcast
         s.particle_spacing = a / n_per_width;
         s.containers.push_back({Box{{0, 0, 0}, {4 * a, 2 * a, 0}}, false});
         s.fluid_blocks.push_back({Box{{0, 0, 0}, {a, 2 * a, 0}}, 0, {}});
-        s.wall_contact_force = contact;
+        s.wall_contact_force        = contact;
+        s.variable_smoothing_length = variable_smoothing_length;
         Simulation<2> sim(s);
         const auto    d0 = sim.diagnostics();
         const double  E0 = d0.kinetic_energy + d0.potential_energy +

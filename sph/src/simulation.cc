@@ -2,6 +2,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <type_traits>
 #include <omp.h>
 #include <sphcast/common/input_error.h>
 #include <sphcast/common/section_timer.h>
@@ -78,6 +79,68 @@ namespace sphcast
           }
         return t;
       }
+
+      /**
+       * The flow's pair kernel at the fixed h: W(r) whatever the pair, the
+       * kernel itself once inlined (what every scene without
+       * SceneSettings::variable_smoothing_length runs).
+       */
+      template <class Kernel>
+      struct FixedPairKernel
+      {
+        const Kernel &W;
+
+        double
+        value(const double r, std::size_t, std::size_t) const
+        {
+          return W.value(r);
+        }
+
+        double
+        gradient_factor(const double r, std::size_t, std::size_t) const
+        {
+          return W.gradient_factor(r);
+        }
+
+        /// The kernel at h0.
+        const Kernel &
+        nominal() const
+        {
+          return W;
+        }
+      };
+
+      /**
+       * The pair kernel of seed eq. 20: W(r, h_ij), h_ij = (h_i + h_j)/2
+       * from the per-particle smoothing lengths @p h [m], symmetric in i
+       * and j as the pair loops need.
+       */
+      template <class Kernel>
+      struct VariablePairKernel
+      {
+        const Kernel &W;
+        const double *h;
+
+        double
+        value(const double r, const std::size_t i, const std::size_t j) const
+        {
+          return Kernel(0.5 * (h[i] + h[j])).value(r);
+        }
+
+        double
+        gradient_factor(const double      r,
+                        const std::size_t i,
+                        const std::size_t j) const
+        {
+          return Kernel(0.5 * (h[i] + h[j])).gradient_factor(r);
+        }
+
+        const Kernel &
+        nominal() const
+        {
+          return W;
+        }
+      };
     } // namespace
 
     template <int dim>
@@ -92,6 +155,12 @@ namespace sphcast
       bool           cells_valid = false;
 
       double   dp, h, support, c0, xi, eta2, V0;
+      // Variable smoothing length (seed eq. 20): h per particle in the
+      // current order, the smallest of the fluid's, and the cap that keeps
+      // the support inside the wall layers [m]; support is then 2 max h_i
+      // and support0 = 2 h0 the nominal support.
+      std::vector<double> h_of;
+      double              h_min = 0., h_cap = 0., support0 = 0.;
       Vec<dim> g;
       unsigned n_threads;
 
@@ -178,6 +247,24 @@ namespace sphcast
       build_cells();
       void
       evaluate_accelerations();
+      /// Call @p f with the scene's pair kernel: the kernel type of
+      /// SceneSettings::kernel, at h0 or per pair (seed eq. 20).
+      template <class F>
+      void
+      for_pair_kernel(const F &f)
+      {
+        auto with = [&](const auto &W) {
+          using K = std::decay_t<decltype(W)>;
+          if (s.variable_smoothing_length)
+            f(VariablePairKernel<K>{W, h_of.data()});
+          else
+            f(FixedPairKernel<K>{W});
+        };
+        if (s.kernel == KernelType::cubic_spline)
+          with(CubicSplineKernel<dim>(h));
+        else
+          with(WendlandC2Kernel<dim>(h));
+      }
       template <class Kernel>
       void
       boundary_extrapolation(const Kernel &W);
@@ -245,6 +332,14 @@ namespace sphcast
                     (s.boundary == BoundaryModel::monaghan1994 ?
                        1u :
                        static_cast<unsigned>(std::ceil(support / dp - 1e-9)));
+      support0  = support;
+      h_min     = h;
+      // An Adami wall n_layers deep fills supports up to n_layers dp; a
+      // melt particle in tension would otherwise reach past it (h grows
+      // as rho falls). Monaghan walls are a force, not a support.
+      h_cap = s.boundary == BoundaryModel::adami2012 ?
+                std::max(h, 0.5 * n_layers * dp) :
+                std::numeric_limits<double>::max();
       if (s.materials.empty())
         throw InputError(file,
                          "Melt/Density",
@@ -660,6 +755,24 @@ namespace sphcast
       // Group 0 the fluid, group 1 everything that bounds it (see CellList):
       // the rate loops below rely on it, and build_cells() runs before every
       // flow evaluation, after the kinds of the step are known.
+      const std::size_t n = p.n_particles();
+      if (s.variable_smoothing_length)
+        {
+          // Seed eq. 20 from the current densities; the walls keep h0.
+          h_of.assign(n, h);
+          double h_max = h, h_low = h;
+          for (std::size_t i = 0; i < n; ++i)
+            if (p.kind[i] == ParticleKind::fluid)
+              {
+                const double rho0 = eos[p.material[i]].reference_density();
+                h_of[i] =
+                  std::min(h_cap, h * std::pow(rho0 / p.density[i], 1. / dim));
+                h_max = std::max(h_max, h_of[i]);
+                h_low = std::min(h_low, h_of[i]);
+              }
+          h_min   = h_low;
+          support = 2. * h_max;
+        }
       cells.build(p.position, support, 2, [this](const std::size_t i) {
         return p.kind[i] == ParticleKind::fluid ? fluid_cell_group :
                                                   boundary_cell_group;
@@ -710,6 +823,9 @@ namespace sphcast
               }
           for (const auto &pi : s.pistons)
             v2 = std::max(v2, std::pow(table_max_abs(pi.speed_table), 2));
+          // The smallest h of the melt sets the limits (h_min = h0 at fixed
+          // h).
+          const double h = h_min;
           dt = std::min(dt, s.cfl_acoustic * h / (c0 + std::sqrt(v2)));
           if (a2 > 0.)
             dt = std::min(dt, s.cfl_force * std::sqrt(h / std::sqrt(a2)));
@@ -764,10 +880,7 @@ namespace sphcast
     void
     Simulation<dim>::Implementation::update_density(const double dt)
     {
-      if (s.kernel == KernelType::cubic_spline)
-        continuity_rates(CubicSplineKernel<dim>(h));
-      else
-        continuity_rates(WendlandC2Kernel<dim>(h));
+      for_pair_kernel([this](const auto &W) { continuity_rates(W); });
       const std::size_t n = p.n_particles();
 #pragma omp parallel for num_threads(n_threads) schedule(static)
       for (std::size_t i = 0; i < n; ++i)
@@ -789,26 +902,14 @@ namespace sphcast
       const bool summation_now = s.interior_summation_interval > 0 &&
                                  steps > 0 &&
                                  steps % s.interior_summation_interval == 0;
-      if (s.kernel == KernelType::cubic_spline)
-        {
-          const CubicSplineKernel<dim> W(h);
-          if (shepard_now)
-            shepard(W);
-          if (summation_now)
-            interior_summation(W);
-          boundary_extrapolation(W);
-          momentum_rates(W);
-        }
-      else
-        {
-          const WendlandC2Kernel<dim> W(h);
-          if (shepard_now)
-            shepard(W);
-          if (summation_now)
-            interior_summation(W);
-          boundary_extrapolation(W);
-          momentum_rates(W);
-        }
+      for_pair_kernel([&](const auto &W) {
+        if (shepard_now)
+          shepard(W);
+        if (summation_now)
+          interior_summation(W);
+        boundary_extrapolation(W);
+        momentum_rates(W);
+      });
     }
 
     // Adami, Hu & Adams (2012), eqs. (22), (27), (28): pressure and velocity
@@ -852,7 +953,7 @@ namespace sphcast
             p.position,
             support,
             [&](const std::size_t f, const Vec<dim> &r, const double rn) {
-              const double Wwf = W.value(rn);
+              const double Wwf = W.value(rn, w, f);
               sum_w += Wwf;
               sum_p += p.pressure[f] * Wwf;
               sum_rho_r += (p.density[f] * Wwf) * r;
@@ -957,7 +1058,7 @@ namespace sphcast
               [&](const std::size_t j,
                   const Vec<dim>   &r,
                   const double rn) SPHCAST_ALWAYS_INLINE {
-                const double F   = W.gradient_factor(rn);
+                const double F   = W.gradient_factor(rn, i, j);
                 const double vrF = dot(v_i - v[j], r) * F;
                 double       d_i = p.mass[j] * vrF, d_j = m_i * vrF;
                 if constexpr (diffuse)
@@ -979,7 +1080,7 @@ namespace sphcast
                   x,
                   support,
                   [&](const std::size_t j, const Vec<dim> &r, const double rn) {
-                    sum += dot(v_i - v[j], r) * W.gradient_factor(rn);
+                    sum += dot(v_i - v[j], r) * W.gradient_factor(rn, i, j);
                   });
                 drho += eos[p.material[i]].reference_density() * V0 * sum;
               }
@@ -1078,7 +1179,7 @@ namespace sphcast
                   const Vec<dim>   &r,
                   const double rn) SPHCAST_ALWAYS_INLINE {
                 local_pairs += 2; // the pair i-j seen from both sides
-                const double F    = W.gradient_factor(rn);
+                const double F    = W.gradient_factor(rn, i, j);
                 const double m_j  = p.mass[j];
                 // i gains -m_j c r (+ m_j s v_ij), j gains m_i c r (- ...).
                 double       c    = (P_i + prr[j]) * F;
@@ -1117,7 +1218,7 @@ namespace sphcast
               support,
               [&](const std::size_t j, const Vec<dim> &r, const double rn) {
                 ++local_pairs;
-                const double F  = W.gradient_factor(rn);
+                const double F  = W.gradient_factor(rn, i, j);
                 const double r2 = rn * rn;
                 if (adami)
                   {
@@ -1222,13 +1323,13 @@ namespace sphcast
     {
       const std::size_t   n = p.n_particles();
       std::vector<double> rho(n);
-      const double        W0 = W.value(0.);
 #pragma omp parallel for num_threads(n_threads) schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         {
           rho[i] = p.density[i];
           if (p.kind[i] != ParticleKind::fluid)
             continue;
+          const double W0 = W.value(0., i, i);
           double num = p.mass[i] * W0, den = p.mass[i] / p.density[i] * W0;
           cells.for_each_neighbour(i,
                                    p.position,
@@ -1239,7 +1340,7 @@ namespace sphcast
                                      if (p.kind[j] != ParticleKind::fluid ||
                                          p.material[j] != p.material[i])
                                        return;
-                                     const double Wij = W.value(rn);
+                                     const double Wij = W.value(rn, i, j);
                                      num += p.mass[j] * Wij;
                                      den += p.mass[j] / p.density[j] * Wij;
                                    });
@@ -1266,14 +1367,13 @@ namespace sphcast
     {
       const std::size_t   n  = p.n_particles();
       const auto         &x  = p.position;
-      const double        W0 = W.value(0.);
       // V0 sum_j W_ij over the resting lattice is not exactly 1 (0.99995 in
       // 2D, 0.9973 in 3D for the spline at h = 1.3 dp): dividing by it makes
       // an undisturbed melt read rho0, where 0.27 % too little in 3D would
       // be a tension of c0^2 rho0 0.0027 (2.6 kPa in the casting cases).
       double lattice_sum = 0.;
       {
-        const int R      = int(std::ceil(support / dp));
+        const int R      = int(std::ceil(support0 / dp));
         int       k[dim] = {};
         for (int d = 0; d < dim; ++d)
           k[d] = -R;
@@ -1283,8 +1383,10 @@ namespace sphcast
             for (int d = 0; d < dim; ++d)
               r2 += double(k[d]) * k[d];
             const double r = std::sqrt(r2) * dp;
-            if (r < support)
-              lattice_sum += V0 * W.value(r);
+            // At h0: a lattice compressed as eq. 20's h gives the same
+            // sum.
+            if (r < support0)
+              lattice_sum += V0 * W.nominal().value(r);
             int d = 0;
             for (; d < dim; ++d)
               {
@@ -1303,7 +1405,7 @@ namespace sphcast
         {
           if (p.kind[i] != ParticleKind::fluid)
             continue;
-          double   sum = p.mass[i] * W0;
+          double   sum = p.mass[i] * W.value(0., i, i);
           Vec<dim> grad;
           cells.for_each_neighbour_in_group(
             i,
@@ -1311,8 +1413,9 @@ namespace sphcast
             x,
             support,
             [&](const std::size_t j, const Vec<dim> &r, const double rn) {
-              sum += p.mass[j] * W.value(rn);
-              grad += (p.mass[j] / p.density[j] * W.gradient_factor(rn)) * r;
+              sum += p.mass[j] * W.value(rn, i, j);
+              grad +=
+                (p.mass[j] / p.density[j] * W.gradient_factor(rn, i, j)) * r;
             });
           const double m_w = eos[p.material[i]].reference_density() * V0;
           cells.for_each_neighbour_in_group(
@@ -1320,9 +1423,9 @@ namespace sphcast
             1,
             x,
             support,
-            [&](const std::size_t, const Vec<dim> &r, const double rn) {
-              sum += m_w * W.value(rn);
-              grad += (V0 * W.gradient_factor(rn)) * r;
+            [&](const std::size_t j, const Vec<dim> &r, const double rn) {
+              sum += m_w * W.value(rn, i, j);
+              grad += (V0 * W.gradient_factor(rn, i, j)) * r;
             });
           rho_sum[i]      = sum / lattice_sum;
           near_surface[i] = norm(grad) * h > 0.1;
@@ -1809,6 +1912,8 @@ namespace sphcast
             names.push_back("shepard_reinitialisation");
           if (s.interior_summation_interval > 0)
             names.push_back("interior_summation_density");
+          if (s.variable_smoothing_length)
+            names.push_back("variable_smoothing_length");
           if (!s.inlets.empty())
             names.push_back("inflow");
           if (!s.outlets.empty())
@@ -1844,6 +1949,13 @@ namespace sphcast
     Simulation<dim>::smoothing_length() const
     {
       return impl->h;
+    }
+
+    template <int dim>
+    const std::vector<double> &
+    Simulation<dim>::smoothing_lengths() const
+    {
+      return impl->h_of;
     }
 
     template <int dim>

@@ -109,34 +109,15 @@ namespace
    * undisturbed lattice's number density being the rest density. Returns
    * the largest |rho/rho0 - 1| and the share of particles reset.
    */
-  SceneSettings
-  periodic_lattice(const int dim)
-  {
-    const double L = 0.01;
-    // From column(), whose materials GCC 12 does not misread as
-    // uninitialised (-Wmaybe-uninitialized on a fresh SceneSettings here).
-    SceneSettings s = column(10, L, L, 1e-3);
-    s.containers.clear();
-    s.fluid_blocks.clear();
-    s.dimension                   = dim;
-    s.gravity                     = {0, 0, 0};
-    s.sound_speed                 = 20.;
-    s.interior_summation_interval = 1;
-    const Point3 lo{0, 0, 0}, hi{L, L, dim == 3 ? L : 0.};
-    s.domain   = Box{lo, hi};
-    s.periodic = {true, true, dim == 3};
-    s.fluid_blocks.push_back({Box{lo, hi}, 0, {}});
-    return s;
-  }
-
   template <int dim>
   std::pair<double, double>
   summation_on_a_resting_lattice()
   {
-    const SceneSettings s = periodic_lattice(dim);
-    Simulation<dim>     sim(s);
-    const double        rho0 = s.materials[0].density;
-    auto               &p    = sim.particles();
+    SceneSettings s               = reference::periodic_melt_box(dim);
+    s.interior_summation_interval = 1;
+    Simulation<dim> sim(s);
+    const double    rho0 = s.materials[0].density;
+    auto           &p    = sim.particles();
     for (std::size_t i = 0; i < p.n_particles(); ++i)
       p.density[i] = 1.01 * rho0;
     sim.step();

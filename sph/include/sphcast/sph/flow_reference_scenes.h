@@ -47,6 +47,12 @@ namespace sphcast
       double
       channel_l2_error(const Simulation<dim> &sim, bool couette);
 
+      /// Melt (1000 kg/m^3) on the lattice filling a periodic box of
+      /// @p n^dim particles at spacing 1 mm: no gravity, no wall, no free
+      /// surface, c0 = 20 m/s.
+      SceneSettings
+      periodic_melt_box(int dim, int n = 10);
+
       /// Figures of a dam break against Martin & Moyce (1952).
       struct DamBreakFigures
       {
@@ -77,14 +83,16 @@ namespace sphcast
        * wide and 2a high, a / @p n_per_width spacing, in a 7a x 3a tank,
        * run until T = t sqrt(2 g/a) = @p T_end. @p front_csv and
        * @p height_csv are the data (shared/data/martin_moyce_1952*.csv).
-       * @p threads OpenMP threads (0: the default).
+       * @p threads OpenMP threads (0: the default);
+       * @p variable_smoothing_length: SceneSettings'.
        */
       DamBreakFigures
       martin_moyce_dam_break(unsigned int       n_per_width,
                              const std::string &front_csv,
                              const std::string &height_csv,
-                             double             T_end   = 3.,
-                             unsigned int       threads = 0);
+                             double             T_end       = 3.,
+                             unsigned int       threads     = 0,
+                             bool variable_smoothing_length = false);
 
       /// Figures of a settling hydrostatic column.
       struct HydrostaticFigures
@@ -110,8 +118,9 @@ namespace sphcast
        * of dynamic viscosity @p mu [Pa s] (rho0 = 1000 kg/m^3) in a tank
        * 0.12 m high, settling from the lattice for @p t_end [s]: the
        * pressure must become hydrostatic and the velocities die out.
-       * @p interior_summation_interval and @p shepard_interval:
-       * SceneSettings'; @p threads OpenMP threads (0: the default).
+       * @p interior_summation_interval, @p shepard_interval and
+       * @p variable_smoothing_length: SceneSettings'; @p threads OpenMP
+       * threads (0: the default).
        */
       HydrostaticFigures
       hydrostatic_column(unsigned int n,
@@ -119,7 +128,8 @@ namespace sphcast
                          double       t_end,
                          unsigned int interior_summation_interval = 0,
                          unsigned int shepard_interval            = 0,
-                         unsigned int threads                     = 0);
+                         unsigned int threads                     = 0,
+                         bool         variable_smoothing_length   = false);
 
       /// Figures of the closed-tank energy check.
       struct TankEnergyFigures
@@ -143,13 +153,15 @@ namespace sphcast
       /**
        * Dam break in a closed 4a x 2a tank (a = 0.05 m, column a x 2a,
        * a / @p n_per_width spacing) to @p t_end [s]: the energy may only
-       * fall (viscosity, delta-SPH). @p contact: the wall contact force.
+       * fall (viscosity, delta-SPH). @p contact: the wall contact force;
+       * @p variable_smoothing_length: SceneSettings'.
        */
       TankEnergyFigures
       closed_tank_energy(
         unsigned int     n_per_width,
         double           t_end,
-        WallContactForce contact = WallContactForce::monaghan1994);
+        WallContactForce contact = WallContactForce::monaghan1994,
+        bool             variable_smoothing_length = false);
 
       /// Figures of the HPDC jet into a thin gap.
       struct JetFigures

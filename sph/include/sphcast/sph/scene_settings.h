@@ -279,6 +279,16 @@ namespace sphcast
       /// steps; 0: never.
       unsigned int shepard_interval = 0;
       /**
+       * Variable smoothing length (seed eq. 20): h_i = h0 (rho0/rho_i)^(1/d)
+       * per melt particle, h0 = h_over_dp dp on walls, and each pair's
+       * kernel at h_ij = (h_i + h_j)/2, so the pair terms stay symmetric
+       * and momentum is conserved. Applies to the flow's sums (continuity,
+       * momentum, wall extrapolation, Shepard, interior summation); heat
+       * conduction, density diffusion's h and the probes keep h0. h_i is
+       * capped where the support would reach past the wall layers.
+       */
+      bool variable_smoothing_length = false;
+      /**
        * Every this many steps, melt particles whose kernel support is
        * complete (no particle near a free surface within 2h) take the
        * summation density sum_j m_j W_ij over melt and boundary particles

@@ -129,9 +129,14 @@ namespace sphcast
       std::vector<double>
       probe_arrival_times() const;
 
-      /// Smoothing length h [m].
+      /// Smoothing length h [m] (h0 under a variable smoothing length).
       double
       smoothing_length() const;
+
+      /// Per-particle smoothing lengths of seed eq. 20 at the last
+      /// neighbour search, in particles() order [m]; empty at fixed h.
+      const std::vector<double> &
+      smoothing_lengths() const;
 
       /// Particle spacing dp [m].
       double
