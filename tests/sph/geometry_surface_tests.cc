@@ -609,3 +609,153 @@ TEST(GeometrySurface, PouredMeltKeepsItsVolumeWithInteriorSummation)
   EXPECT_LT(off, 0.97);
   EXPECT_NEAR(on, 1., 0.005);
 }
+
+namespace
+{
+  constexpr double pi = 3.14159265358979323846;
+
+  /// Fluid and wall particles of @p s as built (no step).
+  template <int dim>
+  void
+  split_kinds(const SceneSettings   &s,
+              std::vector<Vec<dim>> &fluid,
+              std::vector<Vec<dim>> &wall)
+  {
+    const Simulation<dim> sim(s);
+    const auto           &p = sim.particles();
+    for (std::size_t i = 0; i < p.n_particles(); ++i)
+      (p.kind[i] == ParticleKind::fluid ? fluid : wall)
+        .push_back(p.position[i]);
+  }
+} // namespace
+
+// Geometry/Cylinders (solid: an obstacle) and Geometry/Planes: the melt
+// fills the lattice sites more than 0.4 dp on the fluid side, and the wall
+// lies in the n_layers dp (here 3) behind the surface. A 2D tank 40 x 40 dp
+// with a disc of radius 8 dp in it, then the same tank cut by the plane
+// x + 2 y = 0.02 m.
+TEST(GeometrySurface, SolidDiscAndPlaneBoundTheMelt2D)
+{
+  const double  dp = 1e-3, L = 0.04, R = 0.008;
+  const Vec<2>  c{{0.02, 0.02}};
+  SceneSettings s;
+  s.dimension        = 2;
+  s.particle_spacing = dp;
+  s.containers.push_back({Box{{0, 0, 0}, {L, L, 0}}, false});
+  s.fluid_blocks.push_back({Box{{0, 0, 0}, {L, L, 0}}, 0, {}});
+  SceneSettings disc = s;
+  disc.cylinders.push_back(Cylinder{{0.02, 0.02, 0}, {0.02, 0.02, 0}, R, true});
+  std::vector<Vec<2>> fluid, wall;
+  split_kinds<2>(disc, fluid, wall);
+  double      closest = 1e300;
+  std::size_t in_disc = 0;
+  for (const auto &x : fluid)
+    closest = std::min(closest, norm(x - c) - R);
+  double deepest = 0.;
+  for (const auto &x : wall)
+    if (norm(x - c) <= R + 1e-12)
+      {
+        ++in_disc;
+        deepest = std::max(deepest, R - norm(x - c));
+      }
+  const double fluid_expected =
+                 (L * L - pi * std::pow(R + 0.4 * dp, 2)) / (dp * dp),
+               wall_expected =
+                 pi * (R * R - std::pow(R - 3 * dp, 2)) / (dp * dp);
+  std::printf("  disc: %zu fluid (area says %.1f), %zu wall in the disc "
+              "(annulus says %.1f), closest fluid %.3f dp outside, deepest "
+              "wall %.3f dp inside\n",
+              fluid.size(),
+              fluid_expected,
+              in_disc,
+              wall_expected,
+              closest / dp,
+              deepest / dp);
+  EXPECT_GT(closest, 0.4 * dp - 1e-12);
+  EXPECT_LT(deepest, 3 * dp);
+  EXPECT_NEAR(fluid.size() / fluid_expected, 1., 0.02);
+  EXPECT_NEAR(in_disc / wall_expected, 1., 0.10);
+
+  SceneSettings cut = s;
+  // Normal (1, 2) into the fluid: solid below the line y = 0.01 - x/2.
+  cut.planes.push_back(Plane{{0, 0.01, 0}, {1, 2, 0}});
+  fluid.clear();
+  wall.clear();
+  split_kinds<2>(cut, fluid, wall);
+  auto signed_distance = [](const Vec<2> &x) {
+    return (x[0] + 2. * (x[1] - 0.01)) / std::sqrt(5.);
+  };
+  double nearest = 1e300, behind = 0.;
+  for (const auto &x : fluid)
+    nearest = std::min(nearest, signed_distance(x));
+  std::size_t below = 0;
+  for (const auto &x : wall)
+    if (signed_distance(x) <= 1e-12 && x[0] > 0. && x[1] > 0.)
+      {
+        ++below;
+        behind = std::max(behind, -signed_distance(x));
+      }
+  // The tank less the triangle under the line (0.02 x 0.01 / 2), less the
+  // 0.4 dp gap along the line's 0.0224 m.
+  const double cut_expected =
+    (L * L - 1e-4 - 0.4 * dp * std::sqrt(0.02 * 0.02 + 0.01 * 0.01)) /
+    (dp * dp);
+  std::printf("  plane: %zu fluid (area says %.1f), nearest %.3f dp, %zu wall "
+              "sites under the line in the tank, deepest %.3f dp\n",
+              fluid.size(),
+              cut_expected,
+              nearest / dp,
+              below,
+              behind / dp);
+  EXPECT_GT(nearest, 0.4 * dp - 1e-12);
+  EXPECT_NEAR(fluid.size() / cut_expected, 1., 0.02);
+  // Every tank site under the line is wall or empty (the triangle holds
+  // about 100 sites; the wall fills the 3 dp behind the line).
+  EXPECT_GT(below, 40u);
+  EXPECT_LT(behind, 3 * dp);
+}
+
+// Geometry/Cylinders with solid = false, 3D: a pipe of radius 6 dp and length
+// 30 dp whose inside is fluid space, closed by wall caps; a fluid box around
+// it fills the inside only.
+TEST(GeometrySurface, HollowCylinderHoldsTheMelt3D)
+{
+  const double  dp = 1e-3, R = 0.006, len = 0.03;
+  SceneSettings s;
+  s.dimension        = 3;
+  s.particle_spacing = dp;
+  s.cylinders.push_back(Cylinder{{0.01, 0.01, 0}, {0.01, 0.01, len}, R, false});
+  s.fluid_blocks.push_back({Box{{0, 0, -0.005}, {0.02, 0.02, 0.035}}, 0, {}});
+  std::vector<Vec<3>> fluid, wall;
+  split_kinds<3>(s, fluid, wall);
+  auto radial = [](const Vec<3> &x) {
+    return std::hypot(x[0] - 0.01, x[1] - 0.01);
+  };
+  double outermost = 0., axial_out = -1e300, wall_far = 0.;
+  for (const auto &x : fluid)
+    {
+      outermost = std::max(outermost, radial(x));
+      axial_out = std::max(axial_out, std::max(-x[2], x[2] - len));
+    }
+  for (const auto &x : wall)
+    wall_far = std::max({wall_far, radial(x) - R, -x[2], x[2] - len});
+  const double expected =
+    pi * std::pow(R - 0.4 * dp, 2) * (len - 0.8 * dp) / std::pow(dp, 3);
+  std::printf("  pipe: %zu fluid (volume says %.0f), outermost fluid %.3f dp "
+              "from the axis, %zu wall, farthest wall %.3f dp outside\n",
+              fluid.size(),
+              expected,
+              outermost / dp,
+              wall.size(),
+              wall_far / dp);
+  EXPECT_LT(outermost, R - 0.4 * dp + 1e-12);
+  EXPECT_LT(axial_out, -0.4 * dp + 1e-12);
+  EXPECT_NEAR(fluid.size() / expected, 1., 0.03);
+  EXPECT_LT(wall_far, 3 * dp);
+  // The shell 3 dp thick around the side and the two caps 3 dp deep.
+  const double wall_expected = pi *
+                               ((std::pow(R + 3 * dp, 2) - R * R) * len +
+                                2. * std::pow(R + 3 * dp, 2) * 3 * dp) /
+                               std::pow(dp, 3);
+  EXPECT_NEAR(wall.size() / wall_expected, 1., 0.05);
+}
