@@ -419,9 +419,12 @@ namespace sphcast
           // The 20 s of a resting water column (quick: 2 s) at the
           // spacing of the viscous test's column (H/40; the 20 s test runs
           // H/20): hydrostatic pressure, velocities that die out, no leak.
-          const double    t_end = cl.quick ? 2.0 : 20.0;
-          const Stopwatch watch;
-          const auto f = hydrostatic_column(40, 1e-3, t_end, 0, 0, cl.threads);
+          const double       t_end = cl.quick ? 2.0 : 20.0;
+          const Stopwatch    watch;
+          sph::SceneSettings s = hydrostatic_column_scene(40, 1e-3);
+          if (cl.threads > 0)
+            s.n_threads = cl.threads;
+          const auto        f    = settle_hydrostatic_column(s, t_end);
           const double      wall = watch.seconds();
           const std::string name =
             "water_column_" + std::to_string(int(t_end * 10)) + "ds";

@@ -236,26 +236,24 @@ namespace sphcast
         return f;
       }
 
-      HydrostaticFigures
-      hydrostatic_column(const unsigned int n,
-                         const double       mu,
-                         const double       t_end,
-                         const unsigned int interior_summation_interval,
-                         const unsigned int shepard_interval,
-                         const unsigned int threads,
-                         const bool         variable_smoothing_length)
+      SceneSettings
+      hydrostatic_column_scene(const unsigned int n, const double mu)
       {
-        const double  H = 0.1, rho0 = 1000.;
+        const double  H = 0.1;
         SceneSettings s;
         s.dimension        = 2;
         s.particle_spacing = H / n;
         s.containers.push_back({Box{{0, 0, 0}, {0.05, 1.2 * H, 0}}, false});
         s.fluid_blocks.push_back({Box{{0, 0, 0}, {0.05, H, 0}}, 0, {}});
-        s.materials[0]                = FluidMaterial{rho0, mu};
-        s.interior_summation_interval = interior_summation_interval;
-        s.shepard_interval            = shepard_interval;
-        s.n_threads                   = threads;
-        s.variable_smoothing_length   = variable_smoothing_length;
+        s.materials[0] = FluidMaterial{1000., mu};
+        return s;
+      }
+
+      HydrostaticFigures
+      settle_hydrostatic_column(const SceneSettings &s, const double t_end)
+      {
+        const double H    = s.fluid_blocks.at(0).box.upper[1],
+                     rho0 = s.materials.at(0).density;
         Simulation<2>      sim(s);
         HydrostaticFigures f;
         while (sim.time() < t_end)
@@ -277,6 +275,10 @@ namespace sphcast
             if (t > 0.75 * t_end)
               f.max_speed_last_quarter =
                 std::max(f.max_speed_last_quarter, d.max_speed);
+            const auto &q = sim.particles();
+            for (std::size_t i = 0; i < q.n_particles(); ++i)
+              if (q.kind[i] == ParticleKind::fluid)
+                f.lowest = std::min(f.lowest, q.position[i][1]);
             f.max_kinetic   = std::max(f.max_kinetic, d.kinetic_energy);
             f.final_kinetic = d.kinetic_energy;
             f.max_leaked    = std::max(f.max_leaked, d.n_leaked);

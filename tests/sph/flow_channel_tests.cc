@@ -78,3 +78,32 @@ TEST(FlowChannel, Couette3D)
   Simulation<3> sim(channel_scene(3, 12, true));
   check_start_up(sim, true, {0.1, 0.3}, 0.02);
 }
+
+// Free-slip walls (Flow/Slip = FreeSlip) take no shear: the body-forced
+// channel accelerates as a plug, u_x = F t at every particle, where the
+// no-slip channel's walls hold it back (Poiseuille start-up).
+TEST(FlowChannel, FreeSlipChannelAcceleratesAsAPlug2D)
+{
+  for (const auto slip : {SlipCondition::free_slip, SlipCondition::no_slip})
+    {
+      SceneSettings s = channel_scene(2, 20, false);
+      s.slip          = slip;
+      Simulation<2> sim(s);
+      while (sim.time() < 0.05)
+        sim.step();
+      const auto  &p     = sim.particles();
+      const double plug  = reference::channel_force * sim.time();
+      double       worst = 0.;
+      for (std::size_t i = 0; i < p.n_particles(); ++i)
+        if (p.kind[i] == ParticleKind::fluid)
+          worst = std::max(worst, std::abs(p.velocity[i][0] / plug - 1.));
+      std::printf("  %s: largest |u_x / (F t) - 1| %.4f at t = %.3f s\n",
+                  slip == SlipCondition::free_slip ? "free slip" : "no slip",
+                  worst,
+                  sim.time());
+      if (slip == SlipCondition::free_slip)
+        EXPECT_LT(worst, 0.01);
+      else
+        EXPECT_GT(worst, 0.2);
+    }
+}

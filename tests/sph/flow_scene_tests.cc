@@ -35,8 +35,10 @@ namespace
   check_hydrostatic_column(const unsigned int interior_summation_interval,
                            const unsigned int shepard_interval = 0)
   {
-    const auto f = reference::hydrostatic_column(
-      40, 0.5, 1.0, interior_summation_interval, shepard_interval);
+    SceneSettings s = reference::hydrostatic_column_scene(40, 0.5);
+    s.interior_summation_interval = interior_summation_interval;
+    s.shepard_interval            = shepard_interval;
+    const auto f = reference::settle_hydrostatic_column(s, 1.0);
     std::printf("  hydrostatic: rms relative pressure error %.4f, max speed "
                 "(t > 0.5 s) %.2e m/s\n",
                 f.rms_pressure_error,
@@ -62,7 +64,8 @@ TEST(FlowScene, HydrostaticColumn2D)
 // nothing may leak or blow up over the 189 000 steps.
 TEST(FlowScene, HydrostaticColumn2DWaterStaysAtRestFor20Seconds)
 {
-  const auto f = reference::hydrostatic_column(20, 1e-3, 20.);
+  const auto f = reference::settle_hydrostatic_column(
+    reference::hydrostatic_column_scene(20, 1e-3), 20.);
   std::printf("  water column, 20 s: rms pressure error %.4f; max speed "
               "1-2 s %.2e, 10-20 s %.2e, 15-20 s %.2e m/s; kinetic energy "
               "largest %.2e, final %.2e J/m\n",
@@ -98,6 +101,33 @@ TEST(FlowScene, HydrostaticColumn2DInteriorSummation)
 TEST(FlowScene, HydrostaticColumn2DShepard)
 {
   check_hydrostatic_column(0, 20);
+}
+
+// The seed's repulsive boundary (Flow/Boundary = Monaghan1994: one wall
+// layer, a force and no pressure) is an option of lower quality than the
+// default Adami walls, and this test says how much lower: it must hold the
+// column (no leak, nothing past the wall surface, finite), but the column
+// does not come to rest on it. Measured (docs/verification.md): rms pressure
+// error 6.9 % at 1 s and 4-5 % at 2-3 s, bursts of 2-6 cm/s up to 3 s, the
+// column 3 % lower (the melt rearranges off the lattice); Adami walls: 0.5 %
+// and 8e-4 m/s. The bound on the pressure catches a broken force, not the
+// issue's 2 %, which is the default walls' requirement.
+TEST(FlowScene, HydrostaticColumn2DMonaghan1994WallsHoldIt)
+{
+  SceneSettings s = reference::hydrostatic_column_scene(40, 0.5);
+  s.boundary      = BoundaryModel::monaghan1994;
+  const auto f    = reference::settle_hydrostatic_column(s, 1.0);
+  std::printf("  Monaghan walls: rms relative pressure error %.4f at 1 s, "
+              "max speed (t > 0.5 s) %.2e m/s, lowest melt %.3f dp above the "
+              "floor's surface\n",
+              f.rms_pressure_error,
+              f.max_speed_second_half,
+              f.lowest / s.particle_spacing);
+  EXPECT_TRUE(f.finite);
+  EXPECT_EQ(f.max_leaked, 0u);
+  // The wall row sits 0.5 dp behind the surface, the force's range is dp.
+  EXPECT_GT(f.lowest, 0.);
+  EXPECT_LT(f.rms_pressure_error, 0.10);
 }
 
 namespace
@@ -197,69 +227,94 @@ TEST(FlowScene, WallContactMonaghan1994KeepsMeltOffTheFirstWallRow)
 
 // Inlet emitting into an open tank with an outlet box: injected = inside +
 // removed, and the emitted mass equals rho0 Q t within one layer.
+namespace
+{
+  /**
+   * A 2D tank with an inlet 10 mm wide pouring down and an outlet box at its
+   * right end, for 0.1 s: the mass ledger, the emitted mass against
+   * rho0 Q t, the inlet buffer's spacing, leaks. @p flow_rate > 0 [m^2/s]
+   * sets the inlet by volumetric flow rate, else it runs at 1 m/s.
+   */
+  void
+  check_inflow_outflow(const double flow_rate)
+  {
+    SceneSettings s;
+    s.dimension        = 2;
+    const double dp    = 0.002;
+    s.particle_spacing = dp;
+    s.containers.push_back({Box{{0, 0, 0}, {0.1, 0.1, 0}}, false});
+    s.fluid_blocks.push_back({Box{{0, 0, 0}, {0.1, 0.01, 0}}, 0, {}});
+    Inlet in;
+    in.centre      = {0.02, 0.07, 0};
+    in.direction   = {0, -1, 0};
+    in.radius      = 0.005;
+    in.speed_table = {{0., 1.}};
+    in.flow_rate   = flow_rate;
+    s.inlets.push_back(in);
+    // 1 m/s across the 10 mm, or the flow rate asked for [m^2/s].
+    const double Q = flow_rate > 0. ? flow_rate : 0.01;
+    s.outlets.push_back(Box{{0.08, 0, 0}, {0.1, 0.1, 0}});
+    s.sound_speed = 20.;
+    Simulation<2> sim(s);
+    const double  m0 = sim.diagnostics().mass_inside;
+    // Closest pair in the inlet buffer, which moves rigidly: emitted layers
+    // must not land on existing ones (coincident particles feel no force from
+    // each other). (Fluid pairs may approach closer in the impact zone: the
+    // cubic spline's pairing at strong compression.)
+    double min_pair = 1e300;
+    while (sim.time() < 0.1)
+      {
+        sim.step();
+        ASSERT_EQ(sim.diagnostics().n_leaked, 0u) << "t = " << sim.time();
+        if (sim.n_steps() % 10 == 0)
+          {
+            const auto &p = sim.particles();
+            for (std::size_t i = 0; i < p.n_particles(); ++i)
+              if (p.kind[i] == ParticleKind::inlet)
+                sim.cell_list().for_each_neighbour(
+                  i,
+                  p.position,
+                  dp,
+                  [&](std::size_t j, const Vec<2> &, double r) {
+                    if (p.kind[j] == ParticleKind::inlet)
+                      min_pair = std::min(min_pair, r);
+                  });
+          }
+      }
+    const auto d = sim.diagnostics();
+    EXPECT_NEAR(d.mass_injected,
+                d.mass_inside + d.mass_removed,
+                1e-12 * d.mass_injected);
+    EXPECT_GT(d.mass_removed, 0.);
+    // Emitted so far: rho0 Q t, to within one layer.
+    const double emitted = d.mass_injected - m0;
+    std::printf("  inflow: emitted %.5f kg/m (rho0 Q t = %.5f), closest inlet "
+                "pair %.3f dp, %zu leaks\n",
+                emitted,
+                1000. * Q * sim.time(),
+                min_pair / dp,
+                d.n_leaked);
+    EXPECT_NEAR(emitted, 1000. * Q * sim.time(), 1000. * 0.01 * dp);
+    // Before the fix of the inlet's first emission, n_layers - 1 layers were
+    // laid on top of existing ones; the coincident pairs were later driven
+    // into the floor (9 leaks at t = 0.1 s).
+    EXPECT_GT(min_pair, 0.9 * dp);
+    EXPECT_EQ(d.n_leaked, 0u);
+    const auto names = sim.physics();
+    EXPECT_NE(std::find(names.begin(), names.end(), "inflow"), names.end());
+  }
+} // namespace
+
 TEST(FlowScene, InflowOutflowMassLedger)
 {
-  SceneSettings s;
-  s.dimension        = 2;
-  const double dp    = 0.002;
-  s.particle_spacing = dp;
-  s.containers.push_back({Box{{0, 0, 0}, {0.1, 0.1, 0}}, false});
-  s.fluid_blocks.push_back({Box{{0, 0, 0}, {0.1, 0.01, 0}}, 0, {}});
-  Inlet in;
-  in.centre      = {0.02, 0.07, 0};
-  in.direction   = {0, -1, 0};
-  in.radius      = 0.005;
-  in.speed_table = {{0., 1.}};
-  s.inlets.push_back(in);
-  s.outlets.push_back(Box{{0.08, 0, 0}, {0.1, 0.1, 0}});
-  s.sound_speed = 20.;
-  Simulation<2> sim(s);
-  const double  m0 = sim.diagnostics().mass_inside;
-  // Closest pair in the inlet buffer, which moves rigidly: emitted layers
-  // must not land on existing ones (coincident particles feel no force from
-  // each other). (Fluid pairs may approach closer in the impact zone: the
-  // cubic spline's pairing at strong compression.)
-  double min_pair = 1e300;
-  while (sim.time() < 0.1)
-    {
-      sim.step();
-      ASSERT_EQ(sim.diagnostics().n_leaked, 0u) << "t = " << sim.time();
-      if (sim.n_steps() % 10 == 0)
-        {
-          const auto &p = sim.particles();
-          for (std::size_t i = 0; i < p.n_particles(); ++i)
-            if (p.kind[i] == ParticleKind::inlet)
-              sim.cell_list().for_each_neighbour(
-                i,
-                p.position,
-                dp,
-                [&](std::size_t j, const Vec<2> &, double r) {
-                  if (p.kind[j] == ParticleKind::inlet)
-                    min_pair = std::min(min_pair, r);
-                });
-        }
-    }
-  const auto d = sim.diagnostics();
-  EXPECT_NEAR(d.mass_injected,
-              d.mass_inside + d.mass_removed,
-              1e-12 * d.mass_injected);
-  EXPECT_GT(d.mass_removed, 0.);
-  // Emitted so far: rho0 * width * speed * t, to within one layer.
-  const double emitted = d.mass_injected - m0;
-  std::printf("  inflow: emitted %.5f kg/m (rho0 Q t = %.5f), closest inlet "
-              "pair %.3f dp, %zu leaks\n",
-              emitted,
-              1000. * 0.01 * 1. * sim.time(),
-              min_pair / dp,
-              d.n_leaked);
-  EXPECT_NEAR(emitted, 1000. * 0.01 * 1. * sim.time(), 1000. * 0.01 * dp);
-  // Before the fix of the inlet's first emission, n_layers - 1 layers were
-  // laid on top of existing ones; the coincident pairs were later driven
-  // into the floor (9 leaks at t = 0.1 s).
-  EXPECT_GT(min_pair, 0.9 * dp);
-  EXPECT_EQ(d.n_leaked, 0u);
-  const auto names = sim.physics();
-  EXPECT_NE(std::find(names.begin(), names.end(), "inflow"), names.end());
+  check_inflow_outflow(0.);
+}
+
+// The inlet set by its volumetric flow rate (Inflow/Flow rate): half the
+// speed's 0.01 m^2/s, emitted as rho0 Q t.
+TEST(FlowScene, InflowByVolumetricFlowRate)
+{
+  check_inflow_outflow(0.005);
 }
 
 TEST(FlowScene, ThermalOnlySceneSkipsFlow)

@@ -180,7 +180,9 @@ TEST(FlowVariableSmoothing, PairKernelIsSymmetric)
 // the floor to the surface): the limits of FlowScene.HydrostaticColumn2D.
 TEST(FlowVariableSmoothing, HydrostaticColumn2D)
 {
-  const auto f = reference::hydrostatic_column(40, 0.5, 1.0, 0, 0, 0, true);
+  SceneSettings s             = reference::hydrostatic_column_scene(40, 0.5);
+  s.variable_smoothing_length = true;
+  const auto f                = reference::settle_hydrostatic_column(s, 1.0);
   std::printf("  variable h: rms relative pressure error %.4f, max speed "
               "(t > 0.5 s) %.2e m/s\n",
               f.rms_pressure_error,

@@ -106,7 +106,10 @@ namespace sphcast
         double max_speed_early = 0., max_speed_second_half = 0.,
                max_speed_last_quarter = 0.;
         /// Largest and final kinetic energy [J/m].
-        double        max_kinetic = 0., final_kinetic = 0.;
+        double max_kinetic = 0., final_kinetic = 0.;
+        /// Lowest height of a melt particle over the run [m] (the floor's
+        /// wall surface is y = 0).
+        double        lowest      = 1e300;
         bool          finite      = true;
         std::size_t   max_leaked  = 0;
         std::size_t   n_particles = 0;
@@ -115,21 +118,19 @@ namespace sphcast
 
       /**
        * A column of liquid 0.1 m high and 0.05 m wide, 0.1 / @p n spacing,
-       * of dynamic viscosity @p mu [Pa s] (rho0 = 1000 kg/m^3) in a tank
-       * 0.12 m high, settling from the lattice for @p t_end [s]: the
-       * pressure must become hydrostatic and the velocities die out.
-       * @p interior_summation_interval, @p shepard_interval and
-       * @p variable_smoothing_length: SceneSettings'; @p threads OpenMP
-       * threads (0: the default).
+       * of dynamic viscosity @p mu [Pa s] (rho0 = 1000 kg/m^3) on the
+       * lattice in a tank 0.12 m high (Adami walls, no slip).
+       */
+      SceneSettings
+      hydrostatic_column_scene(unsigned int n, double mu);
+
+      /**
+       * Let a hydrostatic_column_scene() (as the caller adjusted it) settle
+       * from the lattice for @p t_end [s]: the pressure must become
+       * hydrostatic and the velocities die out.
        */
       HydrostaticFigures
-      hydrostatic_column(unsigned int n,
-                         double       mu,
-                         double       t_end,
-                         unsigned int interior_summation_interval = 0,
-                         unsigned int shepard_interval            = 0,
-                         unsigned int threads                     = 0,
-                         bool         variable_smoothing_length   = false);
+      settle_hydrostatic_column(const SceneSettings &s, double t_end);
 
       /// Figures of the closed-tank energy check.
       struct TankEnergyFigures
