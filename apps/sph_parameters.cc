@@ -359,6 +359,21 @@ namespace sphcast
       "(none near a free surface within 2h) take the summation density "
       "sum m W: removes the volume a poured melt gains from its free-surface "
       "history (docs/verification.md, fill tracking); 0: never.");
+    prm.declare_entry(
+      "Interior summation threshold",
+      "0.02",
+      Double(0.),
+      "The interior summation resets only particles whose continuity "
+      "density is off the summation by more than this times rho0 [-]: the "
+      "flow's own offsets stay below 1 %, a buried free-surface particle's "
+      "are 10-30 %. 0: reset every interior particle.");
+    prm.declare_entry(
+      "Interior summation relaxation",
+      "0.25",
+      Double(0., 1.),
+      "Share of such an offset removed at each interior summation [-]: 1 "
+      "resets at once (a tension pulse where the melt over-filled a "
+      "region), below 1 over several intervals.");
     prm.declare_entry("Reorder interval",
                       "25",
                       Integer(0),
@@ -587,6 +602,10 @@ namespace sphcast
     s.shepard_interval = prm.get_integer("Shepard interval");
     s.interior_summation_interval =
       prm.get_integer("Interior summation interval");
+    s.interior_summation_threshold =
+      prm.get_double("Interior summation threshold");
+    s.interior_summation_relaxation =
+      prm.get_double("Interior summation relaxation");
     s.variable_smoothing_length = prm.get_bool("Variable smoothing length");
     s.reorder_interval          = prm.get_integer("Reorder interval");
     s.n_threads                 = prm.get_integer("Threads");

@@ -1359,7 +1359,11 @@ namespace sphcast
     // any spacing; the kernel sum falls by about a half over h at a free
     // surface, so of the order of 0.5 on its row); it is interior when no
     // melt particle within 2h is near a free surface, so its own support
-    // is complete whatever the threshold misses by a row.
+    // is complete whatever the threshold misses by a row. Of those, only
+    // the particles whose offset rho - sum m W exceeds
+    // SceneSettings::interior_summation_threshold are reset: below it the
+    // offset is continuity's smoothing of the lattice's disorder, which the
+    // summation would replace by noise.
     template <int dim>
     template <class Kernel>
     void
@@ -1444,9 +1448,12 @@ namespace sphcast
             [&](const std::size_t j, const Vec<dim> &, const double) {
               interior = interior && !near_surface[j];
             });
-          if (interior)
+          const double rho0 = eos[p.material[i]].reference_density();
+          if (interior && std::abs(p.density[i] - rho_sum[i]) >
+                            s.interior_summation_threshold * rho0)
             {
-              p.density[i]  = rho_sum[i];
+              p.density[i] +=
+                s.interior_summation_relaxation * (rho_sum[i] - p.density[i]);
               p.pressure[i] = eos[p.material[i]].pressure(p.density[i]);
             }
         }

@@ -8,6 +8,7 @@
 #include <sphcast/common/input_error.h>
 #include <sphcast/sph/flow_reference_scenes.h>
 #include <sphcast/sph/simulation.h>
+#include <tuple>
 #include <utility>
 
 using namespace sphcast::sph;
@@ -33,11 +34,13 @@ namespace
    */
   void
   check_hydrostatic_column(const unsigned int interior_summation_interval,
-                           const unsigned int shepard_interval = 0)
+                           const unsigned int shepard_interval    = 0,
+                           const double       summation_threshold = 0.02)
   {
     SceneSettings s = reference::hydrostatic_column_scene(40, 0.5);
-    s.interior_summation_interval = interior_summation_interval;
-    s.shepard_interval            = shepard_interval;
+    s.interior_summation_interval  = interior_summation_interval;
+    s.interior_summation_threshold = summation_threshold;
+    s.shepard_interval             = shepard_interval;
     const auto f = reference::settle_hydrostatic_column(s, 1.0);
     std::printf("  hydrostatic: rms relative pressure error %.4f, max speed "
                 "(t > 0.5 s) %.2e m/s\n",
@@ -86,12 +89,15 @@ TEST(FlowScene, HydrostaticColumn2DWaterStaysAtRestFor20Seconds)
   EXPECT_LT(f.final_kinetic, 1e-4 * f.max_kinetic);
 }
 
-// The same column with the interior summation density every 20 steps: the
-// interior's density then follows the particles' spacing instead of the
-// continuity equation, and the pressure must still be hydrostatic.
+// The same column with the interior summation every 20 steps. At its 2 %
+// threshold it resets nothing here (the column's offsets are its 1 %
+// compression and the lattice's), so the pressure is continuity's; at 0 the
+// whole interior takes the summation density and follows the particles'
+// spacing (rms 1.6 %), and must still be hydrostatic.
 TEST(FlowScene, HydrostaticColumn2DInteriorSummation)
 {
   check_hydrostatic_column(20);
+  check_hydrostatic_column(20, 0, 0.);
 }
 
 // Shepard's re-initialisation (seed eq. 19) every 20 steps: normalised by
@@ -134,52 +140,78 @@ namespace
 {
   /**
    * Melt on the lattice filling a periodic box (no surface, no wall, no
-   * gravity), every particle's density raised 1 % by hand: one interior
-   * summation must bring every particle back to exactly rho0, the
-   * undisturbed lattice's number density being the rest density. Returns
-   * the largest |rho/rho0 - 1| and the share of particles reset.
+   * gravity), every particle's density raised by the factor @p raise by
+   * hand, two steps with the interior summation every step at
+   * @p threshold and @p relaxation (one summation: the first step's
+   * evaluation comes before the step count is 1). The undisturbed
+   * lattice's number density is the rest density, so a reset particle must
+   * read rho0 (raise - 1) (1 - relaxation) + rho0 exactly. Returns the
+   * largest |rho/rho0 - that| of the changed particles and their share.
    */
   template <int dim>
   std::pair<double, double>
-  summation_on_a_resting_lattice()
+  summation_on_a_resting_lattice(const double raise,
+                                 const double threshold,
+                                 const double relaxation)
   {
-    SceneSettings s               = reference::periodic_melt_box(dim);
-    s.interior_summation_interval = 1;
+    SceneSettings s                 = reference::periodic_melt_box(dim);
+    s.interior_summation_interval   = 1;
+    s.interior_summation_threshold  = threshold;
+    s.interior_summation_relaxation = relaxation;
     Simulation<dim> sim(s);
     const double    rho0 = s.materials[0].density;
     auto           &p    = sim.particles();
     for (std::size_t i = 0; i < p.n_particles(); ++i)
-      p.density[i] = 1.01 * rho0;
+      p.density[i] = raise * rho0;
     sim.step();
     sim.step();
-    double      worst = 0.;
-    std::size_t reset = 0;
+    const double target = 1. + (raise - 1.) * (1. - relaxation);
+    double       worst  = 0.;
+    std::size_t  reset  = 0;
     for (std::size_t i = 0; i < p.n_particles(); ++i)
-      {
-        worst = std::max(worst, std::abs(p.density[i] / rho0 - 1.));
-        reset += std::abs(p.density[i] / rho0 - 1.01) > 1e-3;
-      }
+      if (std::abs(p.density[i] / rho0 - raise) > 1e-3 * (raise - 1.))
+        {
+          worst = std::max(worst, std::abs(p.density[i] / rho0 - target));
+          ++reset;
+        }
     return {worst, double(reset) / p.n_particles()};
   }
 } // namespace
 
 // V0 sum_j W_ij over the lattice is 0.99995 in 2D and 0.9973 in 3D: the
 // interior summation divides by it, so a resting melt reads rho0 (and not
-// 0.27 % less, a 2.6 kPa tension in the 3D casting cases).
+// 0.27 % less, a 2.6 kPa tension in the 3D casting cases). It resets only
+// offsets beyond Flow/Interior summation threshold (2 %): a melt 5 % dense
+// is reset, one 1 % dense (the flow's own range) is left to continuity,
+// unless the threshold is 0; at the default relaxation a quarter of the
+// offset goes per summation.
 TEST(FlowScene, InteriorSummationReadsTheRestDensityOnAResting2DAnd3DLattice)
 {
-  const auto [worst2, reset2] = summation_on_a_resting_lattice<2>();
-  const auto [worst3, reset3] = summation_on_a_resting_lattice<3>();
-  std::printf("  reset 2D %.3f of the particles, largest |rho/rho0 - 1| "
-              "%.2e; 3D %.3f, %.2e\n",
-              reset2,
-              worst2,
-              reset3,
-              worst3);
-  EXPECT_EQ(reset2, 1.);
-  EXPECT_EQ(reset3, 1.);
-  EXPECT_LT(worst2, 1e-12);
-  EXPECT_LT(worst3, 1e-12);
+  for (const auto &[raise, threshold, relaxation, share] :
+       {std::tuple{1.05, 0.02, 1., 1.},
+        {1.01, 0.02, 1., 0.},
+        {1.01, 0., 1., 1.},
+        {1.05, 0.02, 0.25, 1.}})
+    {
+      const auto [worst2, reset2] =
+        summation_on_a_resting_lattice<2>(raise, threshold, relaxation);
+      const auto [worst3, reset3] =
+        summation_on_a_resting_lattice<3>(raise, threshold, relaxation);
+      std::printf("  raised %.2f, threshold %.2f, relaxation %.2f: reset 2D "
+                  "%.3f of the particles, largest error %.2e; 3D %.3f, "
+                  "%.2e\n",
+                  raise,
+                  threshold,
+                  relaxation,
+                  reset2,
+                  worst2,
+                  reset3,
+                  worst3);
+      EXPECT_EQ(reset2, share);
+      EXPECT_EQ(reset3, share);
+      EXPECT_LT(worst2, 1e-12);
+      EXPECT_LT(worst3, 1e-12);
+    }
 }
 
 // Dam break in a closed tank: kinetic + potential + Tait elastic energy may

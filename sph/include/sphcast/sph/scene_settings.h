@@ -300,9 +300,28 @@ namespace sphcast
        * deficit of its truncated support as an excess density once it is
        * inside the melt, and the melt settles at p = 0 taking more room
        * than m/rho0 (7 % in a poured cavity). Free-surface particles keep
-       * their continuity density (their sum is truncated).
+       * their continuity density (their sum is truncated). Only particles
+       * whose offset exceeds interior_summation_threshold are reset.
        */
       unsigned int interior_summation_interval = 0;
+      /**
+       * Reset only where |rho - sum m W| > this times rho0 [-]. The flow's
+       * own offsets (the lattice's disorder, compression at c0 >= 10 v) stay
+       * below 1 %; a particle buried after a free-surface history carries
+       * 10-30 %. 0: every interior particle takes the summation density,
+       * which also replaces continuity's smoothing of the disorder
+       * (hydrostatic rms 1.6 % instead of 0.5 %).
+       */
+      double interior_summation_threshold = 0.02;
+      /**
+       * Share of the offset removed at each interior summation [-]: 1 sets
+       * rho to the summation at once; below 1 the correction spreads over
+       * several intervals, so a region the melt over-filled contracts
+       * without the tension pulse of an instant reset (in the poured box
+       * 0.25 keeps the largest density error at continuity's 10 %, 1 raises
+       * it to 18 %).
+       */
+      double interior_summation_relaxation = 0.25;
       /// Renumber particles by cell every this many steps; 0: never.
       unsigned int reorder_interval = 25;
       /// Leak check every this many steps (diagnostic only).
