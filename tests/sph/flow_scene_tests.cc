@@ -27,20 +27,21 @@ namespace
     return s;
   }
 
+  /// The viscous column (0.5 Pa s, H/40) the 1 s tests settle.
+  SceneSettings
+  viscous_column()
+  {
+    return reference::hydrostatic_column_scene(40, 0.5);
+  }
+
   /**
-   * Settle a 0.1 m viscous column (0.5 Pa s) for 1 s; check p = rho g (H - y)
-   * below the top fifth (the free-surface layer carries the kernel
-   * deficiency) and that the spurious velocities die out.
+   * Settle @p s, a viscous_column() as the test set it, for 1 s; check
+   * p = rho g (H - y) below the top fifth (the free-surface layer carries
+   * the kernel deficiency) and that the spurious velocities die out.
    */
   void
-  check_hydrostatic_column(const unsigned int interior_summation_interval,
-                           const unsigned int shepard_interval    = 0,
-                           const double       summation_threshold = 0.02)
+  check_hydrostatic_column(const SceneSettings &s)
   {
-    SceneSettings s = reference::hydrostatic_column_scene(40, 0.5);
-    s.interior_summation_interval  = interior_summation_interval;
-    s.interior_summation_threshold = summation_threshold;
-    s.shepard_interval             = shepard_interval;
     const auto f = reference::settle_hydrostatic_column(s, 1.0);
     std::printf("  hydrostatic: rms relative pressure error %.4f, max speed "
                 "(t > 0.5 s) %.2e m/s\n",
@@ -58,7 +59,7 @@ namespace
 // for seconds.
 TEST(FlowScene, HydrostaticColumn2D)
 {
-  check_hydrostatic_column(0);
+  check_hydrostatic_column(viscous_column());
 }
 
 // The 20 s, with water (1e-3 Pa s) instead of the damping liquid
@@ -96,8 +97,11 @@ TEST(FlowScene, HydrostaticColumn2DWaterStaysAtRestFor20Seconds)
 // spacing (rms 1.6 %), and must still be hydrostatic.
 TEST(FlowScene, HydrostaticColumn2DInteriorSummation)
 {
-  check_hydrostatic_column(20);
-  check_hydrostatic_column(20, 0, 0.);
+  SceneSettings s               = viscous_column();
+  s.interior_summation_interval = 20;
+  check_hydrostatic_column(s);
+  s.interior_summation_threshold = 0.;
+  check_hydrostatic_column(s);
 }
 
 // Shepard's re-initialisation (seed eq. 19) every 20 steps: normalised by
@@ -106,7 +110,18 @@ TEST(FlowScene, HydrostaticColumn2DInteriorSummation)
 // down), so the column must stay hydrostatic and at rest.
 TEST(FlowScene, HydrostaticColumn2DShepard)
 {
-  check_hydrostatic_column(0, 20);
+  SceneSettings s    = viscous_column();
+  s.shepard_interval = 20;
+  check_hydrostatic_column(s);
+}
+
+// With the variable smoothing length of seed eq. 20 (the column's density
+// varies 1 % from the floor to the surface, so h by 0.5 %).
+TEST(FlowScene, HydrostaticColumn2DVariableSmoothingLength)
+{
+  SceneSettings s             = viscous_column();
+  s.variable_smoothing_length = true;
+  check_hydrostatic_column(s);
 }
 
 // The seed's repulsive boundary (Flow/Boundary = Monaghan1994: one wall
@@ -120,7 +135,7 @@ TEST(FlowScene, HydrostaticColumn2DShepard)
 // issue's 2 %, which is the default walls' requirement.
 TEST(FlowScene, HydrostaticColumn2DMonaghan1994WallsHoldIt)
 {
-  SceneSettings s = reference::hydrostatic_column_scene(40, 0.5);
+  SceneSettings s = viscous_column();
   s.boundary      = BoundaryModel::monaghan1994;
   const auto f    = reference::settle_hydrostatic_column(s, 1.0);
   std::printf("  Monaghan walls: rms relative pressure error %.4f at 1 s, "

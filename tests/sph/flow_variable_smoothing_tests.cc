@@ -176,21 +176,8 @@ TEST(FlowVariableSmoothing, PairKernelIsSymmetric)
   EXPECT_LT(worst, 1e-12);
 }
 
-// The viscous hydrostatic column with eq. 20 (its density varies 1 % from
-// the floor to the surface): the limits of FlowScene.HydrostaticColumn2D.
-TEST(FlowVariableSmoothing, HydrostaticColumn2D)
-{
-  SceneSettings s             = reference::hydrostatic_column_scene(40, 0.5);
-  s.variable_smoothing_length = true;
-  const auto f                = reference::settle_hydrostatic_column(s, 1.0);
-  std::printf("  variable h: rms relative pressure error %.4f, max speed "
-              "(t > 0.5 s) %.2e m/s\n",
-              f.rms_pressure_error,
-              f.max_speed_second_half);
-  EXPECT_LT(f.rms_pressure_error, 0.02);
-  EXPECT_LT(f.max_speed_second_half, 5e-3);
-  EXPECT_EQ(f.max_leaked, 0u);
-}
+// The hydrostatic column with eq. 20 is FlowScene.HydrostaticColumn2D-
+// VariableSmoothingLength (the shared check of tests/sph/flow_scene_tests.cc).
 
 // The closed-tank dam break with eq. 20: the energy may still only fall
 // (the h_ij pair form is not exactly energy-conserving; the limit is
