@@ -91,12 +91,12 @@ namespace sphcast
       dam_break(const CommandLine &cl)
       {
         const std::string front =
-          find_file({"../shared/data/martin_moyce_1952.csv"});
+          find_file({"data/martin_moyce_1952.csv"});
         const std::string height =
-          find_file({"../shared/data/martin_moyce_1952_residual_height.csv"});
+          find_file({"data/martin_moyce_1952_residual_height.csv"});
         if (front.empty() || height.empty())
-          throw std::runtime_error("dam_break: ../shared/data/"
-                                   "martin_moyce_1952*.csv not found");
+          throw std::runtime_error("dam_break: data/martin_moyce_1952*.csv "
+                                   "not found (run from the repository)");
         BenchTable t;
         t.columns = sph_columns({"n_per_width", "dp_m"},
                                 {"front_error",

@@ -31,7 +31,7 @@ function(sphcast_add_gtest name dir)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     SPHCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    SPHCAST_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    SPHCAST_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     SPHCAST_EXECUTABLE="$<$<TARGET_EXISTS:sphcast>:$<TARGET_FILE:sphcast>>"
     SPHCAST_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
   if(ARG_MPI_RANKS)

@@ -82,7 +82,7 @@ namespace sphcast
        * 2D dam break of Martin & Moyce (1952): a water column a = 0.05715 m
        * wide and 2a high, a / @p n_per_width spacing, in a 7a x 3a tank,
        * run until T = t sqrt(2 g/a) = @p T_end. @p front_csv and
-       * @p height_csv are the data (shared/data/martin_moyce_1952*.csv).
+       * @p height_csv are the data (data/martin_moyce_1952*.csv).
        * @p threads OpenMP threads (0: the default);
        * @p variable_smoothing_length: SceneSettings'.
        */
