@@ -19,9 +19,10 @@ namespace sphcast
       m.name = name;
       if (name == "A356")
         {
-          // DESIGN.md §4. Between solidus and liquidus the solid and liquid
-          // values are joined linearly in T: the mixture a casting code uses
-          // when it has no measured mushy-zone data.
+          // Values and sources: docs/model.md, Materials. Between solidus
+          // and liquidus the solid and liquid values are joined linearly in
+          // T: the mixture a casting code uses when it has no measured
+          // mushy-zone data.
           const double solidus  = 557. + kelvin;
           const double liquidus = 613. + kelvin;
           m.density             = 2400.;
@@ -46,7 +47,8 @@ namespace sphcast
         }
       else if (name == "H13")
         {
-          // DESIGN.md gives 25–29 W/mK; the middle of the range.
+          // H13 data sheets give 25–29 W/mK between room temperature and
+          // 400 °C (docs/model.md, Materials); the middle of the range.
           m.density       = 7800.;
           m.conductivity  = ThermalPropertyTable(27.);
           m.specific_heat = ThermalPropertyTable(460.);

@@ -197,8 +197,8 @@ TEST(MouldAccuracy, CrankNicolsonIsSecondOrderInTime)
 
 namespace
 {
-  /// DESIGN.md §3 slab series: walls at 0 and l held at theta = 0, theta = 1
-  /// initially.
+  /// Slab series (docs/model.md, Verification references): walls at 0 and l
+  /// held at theta = 0, theta = 1 initially.
   double
   slab_series(const double x, const double l, const double alpha_t)
   {

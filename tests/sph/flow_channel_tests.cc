@@ -1,6 +1,7 @@
 // Poiseuille and Couette start-up (Morris, Fox & Zhu 1997) against the
-// series solutions of DESIGN.md §3, periodic along the flow. The scenes
-// live in sph/flow_reference_scenes.h (shared with `sphcast bench`).
+// series solutions of docs/model.md (Verification references), periodic
+// along the flow. The scenes live in sph/flow_reference_scenes.h (shared
+// with `sphcast bench`).
 #include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>

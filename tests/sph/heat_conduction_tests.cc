@@ -91,7 +91,8 @@ TEST(HeatConductionLattice, QuadraticFieldGivesLaplacian)
 
 TEST(HeatConductionSlab, StripMatchesSeriesWithinOnePercent)
 {
-  // DESIGN.md §3 slab, 40 particles across, at alpha t/l^2 = 0.02 and 0.1.
+  // Slab series (docs/model.md, Verification references), 40 particles
+  // across, at alpha t/l^2 = 0.02 and 0.1.
   for (const double fo : {0.02, 0.1})
     {
       const auto [e_max, e_l2] = slab_error(40, fo);

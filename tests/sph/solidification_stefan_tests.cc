@@ -1,5 +1,5 @@
 // One-phase Stefan (St = 0.1, 1) and two-phase Neumann solidification of a
-// pure metal by the enthalpy method, DESIGN.md §3.
+// pure metal by the enthalpy method (docs/model.md, Verification references).
 #include "heat_test_scenes.h"
 
 #include <cmath>

@@ -60,10 +60,11 @@ namespace sphcast
     };
 
     /**
-     * The built-in material library, by name: silica_sand (DESIGN.md §4
-     * linear forms k = 0.65 - 2.5e-4 T[°C], c_p = 900 + 0.25 T[°C], tabulated
-     * on 0..1500 °C), h13_steel, copper, a356_solid, a356_liquid and water
-     * (DESIGN.md §4 values). A case may override any of them.
+     * The built-in material library, by name: silica_sand (linear forms
+     * k = 0.65 - 2.5e-4 T[°C], c_p = 900 + 0.25 T[°C], tabulated on
+     * 0..1500 °C), h13_steel, copper, a356_solid, a356_liquid and water
+     * (values and their sources: docs/model.md, Materials). A case may
+     * override any of them.
      */
     std::map<std::string, MouldMaterial>
     mould_material_library();
