@@ -2,20 +2,30 @@
 #define sphcast_fem_mould_material_h
 
 #include <map>
+#include <sphcast/common/units.h>
 #include <sphcast/fem/piecewise_linear.h>
 #include <string>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
 
 namespace sphcast
 {
   namespace fem
   {
     /// Reference temperature of the stored energy: 0 °C [K].
-    constexpr double energy_reference_temperature = 273.15;
+    constexpr double energy_reference_temperature = zero_celsius_in_kelvin;
 
     /**
      * Thermal properties of one mould material: constant density and
      * temperature-dependent conductivity and specific heat, each a
      * piecewise-linear table in T [K].
+     *
+     * A case defines or overrides one in a `Mould/Material N` subsection
+     * (declare_parameters(), parse_parameters()); the tables there are
+     * written in °C.
      */
     struct MouldMaterial
     {
@@ -57,16 +67,44 @@ namespace sphcast
       {
         return conductivity.is_constant() && specific_heat.is_constant();
       }
+
+      /// Declare the entries of one `Material N` subsection; @p prm is
+      /// inside that subsection.
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+
+      /**
+       * Read one `Material N` subsection (@p prm inside it, declared by
+       * declare_parameters()), whose input path is @p path (e.g.
+       * `Mould/Material 1`). An empty `Name` leaves the section unused and
+       * returns false. Otherwise this becomes the material `Name`: the
+       * entries given, the others from `Base` (or from the material of the
+       * same name) in @p known, the library and the sections read before;
+       * returns true. Throws sphcast::InputError(@p file, `PATH/ENTRY`, ...)
+       * for an unknown base, a missing property of a new material or a value
+       * out of range.
+       */
+      bool
+      parse_parameters(dealii::ParameterHandler                   &prm,
+                       const std::string                          &file,
+                       const std::string                          &path,
+                       const std::map<std::string, MouldMaterial> &known);
     };
 
     /**
-     * The built-in material library, by name: silica_sand (DESIGN.md §4
-     * linear forms k = 0.65 - 2.5e-4 T[°C], c_p = 900 + 0.25 T[°C], tabulated
-     * on 0..1500 °C), h13_steel, copper, a356_solid, a356_liquid and water
-     * (DESIGN.md §4 values). A case may override any of them.
+     * The built-in material library, by name: silica_sand (the linear forms
+     * k = 0.65 - 2.5e-4 T[°C], c_p = 900 + 0.25 T[°C] of docs/model.md,
+     * section "Materials", tabulated on 0..1500 °C), h13_steel, copper,
+     * a356_solid, a356_liquid and water (values from the same section). A
+     * case may override any of them.
      */
     std::map<std::string, MouldMaterial>
     mould_material_library();
+
+    /// The names of mould_material_library(), comma-separated, in
+    /// alphabetical order (for documentation and error messages).
+    std::string
+    mould_material_library_names();
   } // namespace fem
 } // namespace sphcast
 

@@ -2,6 +2,8 @@
 #define sphcast_fem_mould_settings_h
 
 #include <array>
+#include <sphcast/common/units.h>
+#include <sphcast/fem/mould_boundary.h>
 #include <sphcast/fem/mould_material.h>
 #include <sphcast/fem/piecewise_linear.h>
 #include <string>
@@ -17,51 +19,6 @@ namespace sphcast
 {
   namespace fem
   {
-    /// What a boundary condition prescribes.
-    enum class BoundaryType
-    {
-      /// No heat flow.
-      adiabatic,
-      /// Prescribed temperature T(t).
-      temperature,
-      /// Prescribed heat flux q(t) into the mould [W/m^2].
-      heat_flux,
-      /// q = h(t) (T_inf(t) - T) + eps sigma (T_inf^4 - T^4).
-      convection,
-      /// q = eps sigma (T_inf^4 - T^4).
-      radiation,
-      /// Convection to the coolant of a channel: h(t), T_coolant(t).
-      cooling_channel,
-      /// Melt in contact through an interfacial heat-transfer coefficient:
-      /// q = h(t) (T_melt(t) - T).
-      melt_contact
-    };
-
-    /// The input name of @p type (`convection`, `cooling channel`, ...).
-    std::string
-    boundary_type_name(const BoundaryType type);
-
-    /**
-     * One boundary condition, applied to every boundary named in @p names.
-     */
-    struct MouldBoundary
-    {
-      /// Where it came from in the input, e.g. `Mould/Boundary 2`.
-      std::string parameter_path;
-      /// Boundary names (gmsh physical names or generated names).
-      std::vector<std::string> names;
-      /// The kind of condition.
-      BoundaryType type = BoundaryType::adiabatic;
-      /// Prescribed, ambient, coolant or melt temperature T(t) [K].
-      PiecewiseLinear temperature = PiecewiseLinear(293.15);
-      /// Heat flux into the mould q(t) [W/m^2].
-      PiecewiseLinear heat_flux = PiecewiseLinear(0.);
-      /// Heat-transfer coefficient h(t) [W/(m^2 K)].
-      PiecewiseLinear heat_transfer_coefficient = PiecewiseLinear(0.);
-      /// Emissivity for radiation (also added to convection when > 0) [-].
-      double emissivity = 0.;
-    };
-
     /// Time integration of the semi-discrete heat equation.
     enum class TimeScheme
     {
@@ -100,13 +57,29 @@ namespace sphcast
       /// Heat-transfer coefficient on the cavity [W/(m^2 K)].
       double heat_transfer_coefficient = 0.;
       /// Temperature the cavity surface sees [K].
-      double temperature = 293.15;
+      double temperature = celsius_to_kelvin(20.);
+
+      /**
+       * One entry `name: duration [s], h [W/(m^2 K)], T [°C]` of
+       * `Mould/Die cycling/Phases`; the temperature is converted to K.
+       * Throws sphcast::InputError(@p file, @p parameter, ...) for a
+       * malformed entry or a value out of range.
+       */
+      static CyclePhase
+      parse(const std::string &entry,
+            const std::string &file,
+            const std::string &parameter);
     };
 
     /**
      * Everything parsed from `subsection Mould`: mesh, materials, boundaries,
      * time scheme, linear solver, probes, refinement and (stand-alone) the
      * cavity melt history and die cycling. SI units, temperatures in K.
+     *
+     * declare_parameters() and parse_parameters() handle the section; each
+     * subsection's entries are declared beside the code that reads them,
+     * and the materials (MouldMaterial), boundary conditions
+     * (MouldBoundary) and cycle phases (CyclePhase) read their own parts.
      */
     struct MouldSettings
     {
@@ -153,7 +126,7 @@ namespace sphcast
 
       // --- initial state ---
       /// Initial mould temperature [K].
-      double initial_temperature = 293.15;
+      double initial_temperature = celsius_to_kelvin(20.);
 
       // --- discretisation and solvers ---
       /// Polynomial degree of the Lagrange elements (1 to 3).
@@ -210,25 +183,38 @@ namespace sphcast
       /// Length of one die cycle [s] (sum of the phase durations).
       double
       cycle_period() const;
+
+      /**
+       * Declare `subsection Mould` and its subsections (@p prm positioned
+       * at top level). @p standalone adds the stand-alone cavity
+       * melt-temperature history and IHTC (`Mould/Cavity`) and die cycling
+       * (`Mould/Die cycling`).
+       */
+      static void
+      declare_parameters(dealii::ParameterHandler &prm, const bool standalone);
+
+      /**
+       * Read `subsection Mould` (@p prm positioned at top level, declared by
+       * declare_parameters() with the same @p standalone) into this object
+       * and validate it; temperatures are converted from °C to K. Throws
+       * sphcast::InputError(@p file, "Mould/...", message, allowed).
+       * Mesh-related checks (named groups present) happen when MouldSolver
+       * reads the mesh. The dimension comes from the top-level `Dimension`
+       * entry where it is declared (2 otherwise). Call it on a
+       * default-constructed object.
+       */
+      void
+      parse_parameters(dealii::ParameterHandler &prm,
+                       const std::string        &file,
+                       const bool                standalone);
     };
 
-    /**
-     * Declare `subsection Mould` and its subsections. @p standalone adds the
-     * stand-alone cavity melt-temperature history and IHTC (`Mould/Cavity`)
-     * and die cycling (`Mould/Die cycling`).
-     */
+    /// MouldSettings::declare_parameters(), as a free function.
     void
     declare_mould_parameters(dealii::ParameterHandler &prm,
                              const bool                standalone);
 
-    /**
-     * Read `subsection Mould` (@p prm positioned at top level) and validate
-     * it; temperatures are converted from °C to K. Throws
-     * sphcast::InputError(file, "Mould/...", message, allowed). Mesh-related
-     * checks (named groups present) happen when MouldSolver reads the mesh.
-     * The dimension comes from the top-level `Dimension` entry where it is
-     * declared (2 otherwise).
-     */
+    /// MouldSettings::parse_parameters() into a new MouldSettings.
     MouldSettings
     parse_mould_parameters(dealii::ParameterHandler &prm,
                            const std::string        &file,
