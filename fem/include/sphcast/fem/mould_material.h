@@ -2,20 +2,30 @@
 #define sphcast_fem_mould_material_h
 
 #include <map>
+#include <sphcast/common/units.h>
 #include <sphcast/fem/piecewise_linear.h>
 #include <string>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
 
 namespace sphcast
 {
   namespace fem
   {
     /// Reference temperature of the stored energy: 0 °C [K].
-    constexpr double energy_reference_temperature = 273.15;
+    constexpr double energy_reference_temperature = zero_celsius_in_kelvin;
 
     /**
      * Thermal properties of one mould material: constant density and
      * temperature-dependent conductivity and specific heat, each a
      * piecewise-linear table in T [K].
+     *
+     * A case defines or overrides one in a `Mould/Material N` subsection
+     * (declare_parameters(), parse_parameters()); the tables there are
+     * written in °C.
      */
     struct MouldMaterial
     {
@@ -57,6 +67,28 @@ namespace sphcast
       {
         return conductivity.is_constant() && specific_heat.is_constant();
       }
+
+      /// Declare the entries of one `Material N` subsection; @p prm is
+      /// inside that subsection.
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+
+      /**
+       * Read one `Material N` subsection (@p prm inside it, declared by
+       * declare_parameters()), whose input path is @p path (e.g.
+       * `Mould/Material 1`). An empty `Name` leaves the section unused and
+       * returns false. Otherwise this becomes the material `Name`: the
+       * entries given, the others from `Base` (or from the material of the
+       * same name) in @p known, the library and the sections read before;
+       * returns true. Throws sphcast::InputError(@p file, `PATH/ENTRY`, ...)
+       * for an unknown base, a missing property of a new material or a value
+       * out of range.
+       */
+      bool
+      parse_parameters(dealii::ParameterHandler                   &prm,
+                       const std::string                          &file,
+                       const std::string                          &path,
+                       const std::map<std::string, MouldMaterial> &known);
     };
 
     /**
@@ -68,6 +100,11 @@ namespace sphcast
      */
     std::map<std::string, MouldMaterial>
     mould_material_library();
+
+    /// The names of mould_material_library(), comma-separated, in
+    /// alphabetical order (for documentation and error messages).
+    std::string
+    mould_material_library_names();
   } // namespace fem
 } // namespace sphcast
 
