@@ -12,6 +12,8 @@
 #include <set>
 #include <sstream>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 using namespace sphcast::testing;
 
@@ -82,6 +84,25 @@ namespace
     return names;
   }
 
+  /// The points of a 2D outline file (`x y` lines, `#` comments) [m].
+  std::vector<std::pair<double, double>>
+  outline_points(const std::string &file)
+  {
+    std::istringstream                     in(slurp(file));
+    std::string                            line;
+    std::vector<std::pair<double, double>> points;
+    while (std::getline(in, line))
+      {
+        if (line.empty() || line[0] == '#')
+          continue;
+        std::istringstream xy(line);
+        double             x = 0., y = 0.;
+        xy >> x >> y;
+        points.emplace_back(x, y);
+      }
+    return points;
+  }
+
   const std::string guide_case = source + "/input/guide_step_plate_2d.prm";
 } // namespace
 
@@ -118,6 +139,26 @@ TEST(UserGuide, MeshHasThePhysicalGroupsOfTheGuide)
     {1, 12, "\"inlet\""},
     {1, 13, "\"outer\""}};
   EXPECT_EQ(names, expected);
+}
+
+// The SPH outline is the mesh's exported cavity with the sprue carried on
+// from the mould's top face (y = 70 mm) to the basin's top (80 mm), as the
+// guide says: the melt's walls and the mould's hole coincide below it.
+TEST(UserGuide, PourOutlineIsTheMeshCavityWithABasin)
+{
+  const std::string meshes = source + "/input/meshes/";
+  auto       cavity = outline_points(meshes + "guide_step_plate_2d_cavity.txt");
+  const auto pour   = outline_points(meshes + "guide_step_plate_2d_pour.txt");
+  ASSERT_EQ(cavity.size(), 11u);
+  unsigned int at_top = 0;
+  for (auto &p : cavity)
+    if (p.second == 0.07)
+      {
+        p.second = 0.08;
+        ++at_top;
+      }
+  EXPECT_EQ(at_top, 2u);
+  EXPECT_EQ(cavity, pour);
 }
 
 // The guide's short run: the first 0.4 s of the pour. The melt falls down
