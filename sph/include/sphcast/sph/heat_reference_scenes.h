@@ -157,8 +157,8 @@ namespace sphcast
         return n_steps;
       }
 
-      /// Slab series of DESIGN.md §3: theta(x, t) for theta(x, 0) = 1,
-      /// theta(0) = theta(l) = 0 [-].
+      /// Slab series (docs/model.md, Verification references): theta(x, t)
+      /// for theta(x, 0) = 1, theta(0) = theta(l) = 0 [-].
       inline double
       slab_theta(const double x,
                  const double t,
@@ -212,7 +212,7 @@ namespace sphcast
       }
 
       /**
-       * Two-phase Neumann (DESIGN.md §3): lambda of
+       * Two-phase Neumann (docs/model.md, Verification references): lambda of
        * `exp(-l^2)/erf(l) - (k_l/k_s) nu (T0-T_m)/(T_m-T_w)
        *  exp(-l^2 nu^2)/erfc(l nu) = l L sqrt(pi)/(c_s (T_m-T_w))`,
        * `nu = sqrt(alpha_s/alpha_l)`.
@@ -259,8 +259,9 @@ namespace sphcast
       slab_settings(double T0, double T_w);
 
       /**
-       * Slab conduction (DESIGN.md §3): a strip of @p n particles across
-       * l = 0.1 m, from 400 K with walls at 300 K, run to alpha t/l^2 =
+       * Slab conduction (docs/model.md, Verification references): a strip of @p
+       * n particles across l = 0.1 m, from 400 K with walls at 300 K, run to
+       * alpha t/l^2 =
        * @p fo. Returns the max and the L2 error of theta [-]; fills @p cost
        * when given.
        */

@@ -34,10 +34,10 @@ namespace sphcast
       ThermalPropertyTable viscosity;
 
       /**
-       * The library of DESIGN.md §4, by @p name: `A356` (Al-7Si-0.3Mg:
-       * solid 167 W/mK, 963 J/kgK below the solidus 557 °C, liquid
-       * 90 W/mK, 1100 J/kgK above the liquidus 613 °C, linear in between,
-       * mu = 1.3e-3 Pa s, density of the liquid 2400 kg/m^3), `Water`
+       * The library of docs/model.md (Materials), by @p name: `A356`
+       * (Al-7Si-0.3Mg: solid 167 W/mK, 963 J/kgK below the solidus 557 °C,
+       * liquid 90 W/mK, 1100 J/kgK above the liquidus 613 °C, linear in
+       * between, mu = 1.3e-3 Pa s, density of the liquid 2400 kg/m^3), `Water`
        * (0.6 W/mK, 4180 J/kgK, 1e-3 Pa s, 1000 kg/m^3), `CopperChill`
        * (390 W/mK, 385 J/kgK, 8900 kg/m^3), `H13` (27 W/mK, 460 J/kgK,
        * 7800 kg/m^3) and `SilicaSand` (k = 0.65 - 2.5e-4 T[°C],
