@@ -5,9 +5,7 @@
 #include "verification_cases.h"
 
 #include "case_input.h"
-#include "coupling_parameters.h"
-#include "heat_parameters.h"
-#include "sph_parameters.h"
+#include "casting_problem.h"
 
 #include <algorithm>
 #include <chrono>
@@ -36,33 +34,21 @@ namespace sphcast
     }
 
     /// A coupled 2D scene (thermal-only SPH melt, FEM mould) read from
-    /// @p text by the readers of `sphcast run`.
+    /// @p text and built as `sphcast run` builds it (CastingProblem).
     struct CoupledScene
     {
       explicit CoupledScene(const std::string &name, const std::string &text)
       {
         declare_case_parameters(prm, CaseKind::run);
         prm.parse_input_from_string(text, name);
-        sph::SceneSettings scene     = parse_sph_parameters(prm, name);
-        scene.dimension              = 2;
-        const sph::HeatSettings heat = parse_heat_parameters(prm, name);
-        scene.heat_enabled           = true;
-        scene.solidification_enabled = heat.solidification.enabled;
-        const coupling::CouplingSettings cs =
-          parse_coupling_parameters(prm, name);
-        mould_settings = fem::parse_mould_parameters(prm, name, false);
-        check_coupling_settings(cs, scene, mould_settings, name);
-
-        simulation  = std::make_unique<sph::Simulation<2>>(scene);
-        heat_module = std::make_shared<sph::HeatPhysicsModule<2>>(heat);
-        // The coupling makes the mould walls ThermalWallType::coupled: it
-        // is the only path between melt and mould.
-        simulation->add_module(heat_module);
         // The coupling is serial in MPI: every rank runs the whole case.
-        mould =
-          std::make_unique<fem::MouldSolver<2>>(mould_settings, MPI_COMM_SELF);
-        coupler = std::make_unique<coupling::MeltMouldCoupling<2>>(
-          *simulation, heat_module, *mould, cs, &mould_settings);
+        CastingProblemOptions options;
+        options.mpi_communicator = MPI_COMM_SELF;
+        problem     = std::make_unique<CastingProblem<2>>(prm, name, options);
+        simulation  = &problem->simulation();
+        heat_module = problem->heat_module();
+        mould       = problem->mould();
+        coupler     = problem->coupling();
       }
 
       /// Weighted mean mould temperature over the interface points whose
@@ -109,12 +95,12 @@ namespace sphcast
         return area;
       }
 
-      dealii::ParameterHandler                        prm;
-      fem::MouldSettings                              mould_settings;
-      std::unique_ptr<sph::Simulation<2>>             simulation;
-      std::shared_ptr<sph::HeatPhysicsModule<2>>      heat_module;
-      std::unique_ptr<fem::MouldSolver<2>>            mould;
-      std::unique_ptr<coupling::MeltMouldCoupling<2>> coupler;
+      dealii::ParameterHandler                   prm;
+      std::unique_ptr<CastingProblem<2>>         problem;
+      sph::Simulation<2>                        *simulation = nullptr;
+      std::shared_ptr<sph::HeatPhysicsModule<2>> heat_module;
+      fem::MouldSolver<2>                       *mould   = nullptr;
+      coupling::MeltMouldCoupling<2>            *coupler = nullptr;
     };
 
     /// One side of a contact problem: constant properties.
@@ -128,27 +114,17 @@ namespace sphcast
       }
     };
 
-    /**
-     * Two half-spaces suddenly in contact (DESIGN.md §3): an SPH melt strip
-     * (periodic, one lattice wide in x... four particles) on an FEM mould
-     * column, thermal only. With perfect contact the interface temperature
-     * is (e1 T1 + e2 T2)/(e1 + e2) at once and the flux is
-     * e1 e2 (T1 - T2)/((e1 + e2) sqrt(pi t)); with a coefficient h the
-     * mould surface follows T2 + e1/(e1+e2) (T1 - T2) (1 - F) and the flux
-     * h (T1 - T2) F, F = exp(b^2 t) erfc(b sqrt t), b = h (1/e1 + 1/e2).
-     */
-    std::vector<VerificationCheck>
-    half_spaces(const std::string &name,
-                const Body        &melt,
-                const Body        &mould_body,
-                const double       htc,
-                const double       dp,
-                const double       melt_height,
-                const double       mould_depth,
-                const unsigned int mould_cells,
-                const unsigned int sub_steps,
-                const double       end_time,
-                CaseCost          *cost = nullptr)
+    /// The prm text of the half_spaces() case (same parameters).
+    std::string
+    half_spaces_text(const std::string &name,
+                     const Body        &melt,
+                     const Body        &mould_body,
+                     const double       htc,
+                     const double       dp,
+                     const double       melt_height,
+                     const double       mould_depth,
+                     const unsigned int mould_cells,
+                     const unsigned int sub_steps)
     {
       // The cell list needs a period of at least three support radii.
       const double       W = 8 * dp;
@@ -189,7 +165,41 @@ namespace sphcast
         << "    set Specific heat = " << num(mould_body.c) << "\n  end\n"
         << "  subsection Linear solver\n    set Tolerance = 1e-13\n  end\n"
         << "end\n";
-      CoupledScene scene(name, t.str());
+      return t.str();
+    }
+
+    /**
+     * Two half-spaces suddenly in contact (DESIGN.md §3): an SPH melt strip
+     * (periodic, one lattice wide in x... four particles) on an FEM mould
+     * column, thermal only. With perfect contact the interface temperature
+     * is (e1 T1 + e2 T2)/(e1 + e2) at once and the flux is
+     * e1 e2 (T1 - T2)/((e1 + e2) sqrt(pi t)); with a coefficient h the
+     * mould surface follows T2 + e1/(e1+e2) (T1 - T2) (1 - F) and the flux
+     * h (T1 - T2) F, F = exp(b^2 t) erfc(b sqrt t), b = h (1/e1 + 1/e2).
+     */
+    std::vector<VerificationCheck>
+    half_spaces(const std::string &name,
+                const Body        &melt,
+                const Body        &mould_body,
+                const double       htc,
+                const double       dp,
+                const double       melt_height,
+                const double       mould_depth,
+                const unsigned int mould_cells,
+                const unsigned int sub_steps,
+                const double       end_time,
+                CaseCost          *cost = nullptr)
+    {
+      CoupledScene scene(name,
+                         half_spaces_text(name,
+                                          melt,
+                                          mould_body,
+                                          htc,
+                                          dp,
+                                          melt_height,
+                                          mould_depth,
+                                          mould_cells,
+                                          sub_steps));
 
       const double e1 = melt.effusivity(), e2 = mould_body.effusivity();
       const double dT = melt.T_celsius - mould_body.T_celsius;
@@ -257,14 +267,14 @@ namespace sphcast
                 }
             }
         }
-      const double t_end  = scene.coupler->time();
-      const double Ts     = scene.mould_surface_temperature() - 273.15;
+      const double t_end = scene.coupler->time();
+      const double Ts    = scene.mould_surface_temperature() - 273.15;
       if (cost)
         {
-          cost->n_particles     = scene.simulation->particles().n_particles();
-          cost->n_sph_steps     = scene.simulation->n_steps();
-          cost->n_dofs          = scene.mould->n_dofs();
-          cost->n_fem_steps     = scene.coupler->ledger().n_steps();
+          cost->n_particles = scene.simulation->particles().n_particles();
+          cost->n_sph_steps = scene.simulation->n_steps();
+          cost->n_dofs      = scene.mould->n_dofs();
+          cost->n_fem_steps = scene.coupler->ledger().n_steps();
         }
       const double Ts_ref = exact_surface(t_end);
 
@@ -499,27 +509,22 @@ namespace sphcast
       return rows;
     }
 
-    /**
-     * Filling an empty cavity: an inlet pours A356 into an open-top box
-     * cavity of a generated H13 block; flow, heat and coupling together.
-     * The ledger must close every coupling step; the interface points the
-     * melt never came near must get no heat at all (wetting), and the mould
-     * surface far from every heated point must stay at its initial
-     * temperature.
-     */
-    std::vector<VerificationCheck>
-    filling(const std::string &name,
-            const double       dp,
-            const unsigned int cells_per_mm,
-            const unsigned int sub_steps,
-            const double       end_time)
+    /// Initial temperature of the filling case's mould [°C].
+    constexpr double filling_mould_celsius = 200.;
+
+    /// The prm text of the filling case (see filling()).
+    std::string
+    filling_text(const std::string &name,
+                 const double       dp,
+                 const unsigned int cells_per_mm,
+                 const unsigned int sub_steps)
     {
       // Block 50 x 30 mm, cavity 30 x 20 mm open at the top; the SPH
       // container matches the cavity, its side walls rise 15 mm above the
       // block (those are no mould: adiabatic walls of the heat module). The
       // inlet pours gently from 10 mm above the bottom, so that the melt
       // spreads over the bottom without climbing the side walls.
-      const double       T_mould = 200., T_melt = 700.;
+      const double       T_mould = filling_mould_celsius, T_melt = 700.;
       std::ostringstream t;
       t << "set Dimension = 2\nset Case name = " << name << "\n"
         << "subsection Geometry\n"
@@ -558,7 +563,92 @@ namespace sphcast
         << "  end\n"
         << "  subsection Linear solver\n    set Tolerance = 1e-13\n  end\n"
         << "end\n";
-      CoupledScene scene(name, t.str());
+      return t.str();
+    }
+
+    /// Where the filling case's mould got heat (filling()).
+    struct Wetting
+    {
+      /// The largest heat into an interface point the melt never came
+      /// within @p reach of [J/m], and how many such points there are.
+      double   dry_heat;
+      unsigned n_dry;
+      /// The heat-weighted surface temperature rise under the melt [K].
+      double wet_rise;
+      /// The largest surface temperature change 5 mm from every heated
+      /// point [K], and how many such points there are.
+      double   far_change;
+      unsigned n_far;
+    };
+
+    /// The Wetting of @p scene after the filling run: @p closest is each
+    /// interface point's closest approach of melt [m], @p reach the distance
+    /// beyond which melt cannot heat a point [m], @p T_mould the mould's
+    /// initial temperature [°C].
+    Wetting
+    wetting(const CoupledScene        &scene,
+            const std::vector<double> &closest,
+            const double               reach,
+            const double               T_mould)
+    {
+      const auto &points   = scene.mould->interface_points();
+      const auto &heat     = scene.coupler->interface_heat_by_point();
+      const auto  T        = scene.mould->interface_temperatures();
+      double      dry_heat = 0., wet_rise = 0., wet_weight = 0.;
+      unsigned    n_dry = 0, n_far = 0;
+      for (std::size_t q = 0; q < points.size(); ++q)
+        if (closest[q] > reach)
+          {
+            ++n_dry;
+            dry_heat = std::max(dry_heat, std::abs(heat[q]));
+          }
+        else if (heat[q] > 0.)
+          {
+            wet_rise += heat[q] * (T[q] - 273.15 - T_mould);
+            wet_weight += heat[q];
+          }
+      // Far: 5 mm (about 7 sqrt(alpha t) of H13 at 0.06 s) from every
+      // point that got heat.
+      double far_change = 0.;
+      for (std::size_t q = 0; q < points.size(); ++q)
+        {
+          double d_min = std::numeric_limits<double>::infinity();
+          for (std::size_t r = 0; r < points.size(); ++r)
+            if (heat[r] != 0.)
+              d_min = std::min(d_min,
+                               std::hypot(points[q][0] - points[r][0],
+                                          points[q][1] - points[r][1]));
+          if (d_min > 5e-3)
+            {
+              ++n_far;
+              far_change =
+                std::max(far_change, std::abs(T[q] - 273.15 - T_mould));
+            }
+        }
+      return {dry_heat,
+              n_dry,
+              wet_weight > 0. ? wet_rise / wet_weight : 0.,
+              far_change,
+              n_far};
+    }
+
+    /**
+     * Filling an empty cavity: an inlet pours A356 into an open-top box
+     * cavity of a generated H13 block; flow, heat and coupling together.
+     * The ledger must close every coupling step; the interface points the
+     * melt never came near must get no heat at all (wetting), and the mould
+     * surface far from every heated point must stay at its initial
+     * temperature.
+     */
+    std::vector<VerificationCheck>
+    filling(const std::string &name,
+            const double       dp,
+            const unsigned int cells_per_mm,
+            const unsigned int sub_steps,
+            const double       end_time)
+    {
+      const double T_mould = filling_mould_celsius;
+      CoupledScene scene(name, filling_text(name, dp, cells_per_mm, sub_steps));
 
       const auto  &points = scene.mould->interface_points();
       const double h      = scene.simulation->smoothing_length();
@@ -611,40 +701,8 @@ namespace sphcast
                     std::min(closest[q], std::sqrt(dx * dx + dy * dy));
                 }
         }
-      const auto &heat     = scene.coupler->interface_heat_by_point();
-      const auto  T        = scene.mould->interface_temperatures();
-      double      dry_heat = 0., wet_rise = 0., wet_weight = 0.;
-      unsigned    n_dry = 0, n_far = 0;
-      for (std::size_t q = 0; q < points.size(); ++q)
-        if (closest[q] > reach)
-          {
-            ++n_dry;
-            dry_heat = std::max(dry_heat, std::abs(heat[q]));
-          }
-        else if (heat[q] > 0.)
-          {
-            wet_rise += heat[q] * (T[q] - 273.15 - T_mould);
-            wet_weight += heat[q];
-          }
-      // Far: 5 mm (about 7 sqrt(alpha t) of H13 at 0.06 s) from every
-      // point that got heat.
-      double far_change = 0.;
-      for (std::size_t q = 0; q < points.size(); ++q)
-        {
-          double d_min = std::numeric_limits<double>::infinity();
-          for (std::size_t r = 0; r < points.size(); ++r)
-            if (heat[r] != 0.)
-              d_min = std::min(d_min,
-                               std::hypot(points[q][0] - points[r][0],
-                                          points[q][1] - points[r][1]));
-          if (d_min > 5e-3)
-            {
-              ++n_far;
-              far_change =
-                std::max(far_change, std::abs(T[q] - 273.15 - T_mould));
-            }
-        }
-      wet_rise = wet_weight > 0. ? wet_rise / wet_weight : 0.;
+      const auto [dry_heat, n_dry, wet_rise, far_change, n_far] =
+        wetting(scene, closest, reach, T_mould);
 
       std::vector<VerificationCheck> rows;
       rows.push_back(measured_check(
