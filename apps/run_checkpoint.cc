@@ -1,5 +1,7 @@
 #include "run_checkpoint.h"
 
+#include "checkpoint_file.h"
+
 #include <cctype>
 #include <filesystem>
 #include <map>
@@ -155,6 +157,31 @@ namespace sphcast
                            name,
                            "is unknown to the checkpoint's case",
                            "the sphcast version that wrote " + checkpoint_file);
+    }
+
+    std::string
+    read(const std::string              &restart,
+         const dealii::ParameterHandler &prm,
+         const std::string              &case_file,
+         StateArchive                   &state)
+    {
+      const std::string file = find(restart);
+      try
+        {
+          state = read_state_file(file);
+          if (!state.contains("run/format") ||
+              state.text("run/format") != format)
+            throw std::runtime_error("not a checkpoint of sphcast run");
+        }
+      catch (const std::runtime_error &e)
+        {
+          throw InputError("command line",
+                           "--restart " + restart,
+                           "cannot read " + file + ": " + e.what(),
+                           "a checkpoint written by sphcast run");
+        }
+      check_same_physics(state.text("run/parameters"), prm, case_file, file);
+      return file;
     }
   } // namespace run_checkpoint
 } // namespace sphcast

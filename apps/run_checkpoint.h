@@ -55,6 +55,24 @@ namespace sphcast
                        const dealii::ParameterHandler &prm,
                        const std::string              &case_file,
                        const std::string              &checkpoint_file);
+
+    /**
+     * Read the checkpoint that `--restart @p restart` names (find()) into
+     * @p state and refuse it, before anything is built or written, when it
+     * is no checkpoint of `sphcast run` or its case differs from @p prm
+     * (read from @p case_file) in the physics (check_same_physics()).
+     * Returns the checkpoint file.
+     * @throws sphcast::InputError("command line", "--restart ...") or
+     *   InputError(@p case_file, PARAMETER, ...).
+     */
+    std::string
+    read(const std::string              &restart,
+         const dealii::ParameterHandler &prm,
+         const std::string              &case_file,
+         StateArchive                   &state);
+
+    /// The format tag of a `sphcast run` checkpoint.
+    inline const char *const format = "sphcast run checkpoint 1";
   } // namespace run_checkpoint
 } // namespace sphcast
 

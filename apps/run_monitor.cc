@@ -1,0 +1,872 @@
+// The series, health checks, peaks and milestones of `sphcast run`.
+#include "run_monitor.h"
+
+#include "benchmarks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deal.II/base/data_out_base.h>
+#include <filesystem>
+#include <limits>
+#include <regex>
+#include <sphcast/common/atomic_file.h>
+#include <sphcast/common/progress.h>
+#include <sphcast/common/section_timer.h>
+#include <sstream>
+
+namespace sphcast
+{
+  namespace
+  {
+    /// The fill time is the first time the fill region is this full: a
+    /// weakly compressible melt on a disordered lattice never packs the
+    /// region's lattice capacity exactly.
+    constexpr double fill_threshold = 0.99;
+
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+
+    /// Whether @p b is the empty box (lower == upper in the first dim
+    /// coordinates), the settings' "not given".
+    template <int dim>
+    bool
+    box_empty(const sph::Box &b)
+    {
+      for (int d = 0; d < dim; ++d)
+        if (b.upper[d] > b.lower[d])
+          return false;
+      return true;
+    }
+
+    /// A number, or null in summary.json when it is not finite.
+    nlohmann::json
+    number_or_null(const double v)
+    {
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    }
+
+    /// (time, file) records as a StateArchive entry pair under @p name.
+    void
+    put_records(StateArchive                                      &a,
+                const std::string                                 &name,
+                const std::vector<std::pair<double, std::string>> &records)
+    {
+      std::vector<double> times;
+      std::string         files;
+      for (const auto &[t, f] : records)
+        {
+          times.push_back(t);
+          files += f + '\n';
+        }
+      a.put_reals(name + "/times", std::move(times));
+      a.put_text(name + "/files", std::move(files));
+    }
+
+    std::vector<std::pair<double, std::string>>
+    get_records(const StateArchive &a, const std::string &name)
+    {
+      const auto        &times = a.reals(name + "/times");
+      std::istringstream files(a.text(name + "/files"));
+      std::vector<std::pair<double, std::string>> records;
+      std::string                                 f;
+      for (const double t : times)
+        {
+          std::getline(files, f);
+          records.emplace_back(t, f);
+        }
+      return records;
+    }
+
+    /// A CSV series' rows as one flat array (row-major) and a column count.
+    void
+    put_rows(StateArchive &a, const std::string &name, const CsvSeries &csv)
+    {
+      std::vector<double> flat;
+      std::size_t         width = 0;
+      for (const auto &row : csv.all_rows())
+        {
+          width = row.size();
+          flat.insert(flat.end(), row.begin(), row.end());
+        }
+      a.put_reals(name + "/rows", std::move(flat));
+      a.put_integer(name + "/columns", static_cast<std::int64_t>(width));
+    }
+
+    void
+    get_rows(const StateArchive &a, const std::string &name, CsvSeries &csv)
+    {
+      const auto                      &flat  = a.reals(name + "/rows");
+      const std::size_t                width = a.integer(name + "/columns");
+      std::vector<std::vector<double>> rows;
+      for (std::size_t k = 0; width > 0 && k + width <= flat.size(); k += width)
+        rows.emplace_back(flat.begin() + k, flat.begin() + k + width);
+      csv.restore_rows(std::move(rows));
+    }
+
+    /**
+     * Call `f(path, number)` for every ParaView file of the series @p stem
+     * in @p directory (`stem_NNNNN.vtu`, `.pvtu` and the pieces
+     * `stem_NNNNN.RRRR.vtu` of a parallel output).
+     */
+    template <class F>
+    void
+    for_each_series_file(const std::string &directory,
+                         const std::string &stem,
+                         const F           &f)
+    {
+      const std::regex name(stem + "_([0-9]{5})(\\.[0-9]{4})?\\.p?vtu");
+      std::error_code  ec;
+      for (const auto &entry :
+           std::filesystem::directory_iterator(directory, ec))
+        {
+          std::smatch       m;
+          const std::string file = entry.path().filename().string();
+          if (std::regex_match(file, m, name))
+            f(entry.path(), static_cast<unsigned int>(std::stoul(m[1].str())));
+        }
+    }
+
+    /**
+     * Remove the ParaView files of @p directory numbered @p first_unused or
+     * higher: what a killed run wrote after its checkpoint, which the
+     * restarted run writes again (and which would otherwise linger beside
+     * the series).
+     */
+    void
+    remove_files_after(const std::string &directory,
+                       const std::string &stem,
+                       const unsigned int first_unused)
+    {
+      for_each_series_file(directory,
+                           stem,
+                           [&](const std::filesystem::path &path,
+                               const unsigned int           number) {
+                             std::error_code ec;
+                             if (number >= first_unused)
+                               std::filesystem::remove(path, ec);
+                           });
+    }
+
+    /**
+     * A restart that writes into another directory than the run it
+     * continues: copy the ParaView files of @p stem numbered below
+     * @p n_written (what the collection already lists, pieces of a
+     * parallel output included) from @p from, so that the new directory's
+     * series opens on its own. Files already there are kept.
+     */
+    void
+    copy_files_before(const std::string &from,
+                      const std::string &to,
+                      const std::string &stem,
+                      const unsigned int n_written)
+    {
+      namespace fs = std::filesystem;
+      std::error_code ec;
+      if (fs::equivalent(from, to, ec))
+        return;
+      for_each_series_file(
+        from, stem, [&](const fs::path &path, const unsigned int number) {
+          const fs::path target = fs::path(to) / path.filename();
+          if (number < n_written && !fs::exists(target))
+            fs::copy_file(path, target);
+        });
+    }
+  } // namespace
+
+
+
+  template <int dim>
+  RunMonitor<dim>::RunMonitor(const CastingProblem<dim> &problem,
+                              RunOutput                 &output,
+                              const RunOutputSchedule   &schedule,
+                              const std::string         &case_file,
+                              const bool                 restarting)
+    : problem(problem)
+    , sim(problem.simulation())
+    , out(output)
+    , schedule(schedule)
+    , with_solidification(problem.heat_module() &&
+                          problem.heat_settings().solidification.enabled)
+    , with_fill(!box_empty<dim>(problem.scene_settings().fill_region))
+    , particle_output(output.directory(), "particles")
+    , leaks(problem.simulation(), case_file)
+    , next_field(schedule.field_interval)
+    , next_probe(schedule.probe_interval)
+    , time_fully_solid(nan)
+    , time_first_solid(nan)
+    , peak_wall(-std::numeric_limits<double>::infinity())
+    , peak_wall_time(nan)
+    , fill_time(nan)
+  {
+    if (!restarting)
+      write_fields();
+    ledger  = &out.csv("ledger",
+                      {"time_s",
+                        "kinetic_energy_J",
+                        "potential_energy_J",
+                        "elastic_energy_J",
+                        "mass_injected_kg",
+                        "mass_inside_kg",
+                        "mass_removed_kg",
+                        "fill_fraction",
+                        "max_density_error",
+                        "leaked_particles"});
+    initial = sim.diagnostics();
+    if (!restarting)
+      add_ledger_row(initial);
+
+    // Thermal ledger: the melt's energy, what went to walls and mould.
+    if (problem.heat_module())
+      thermal_csv = &out.csv("thermal",
+                             {"time_s",
+                              "melt_enthalpy_J",
+                              "heat_to_walls_J",
+                              "mean_solid_fraction",
+                              "heat_into_mould_J",
+                              "mould_stored_energy_J",
+                              "coupling_step_relative_error"});
+    const fem::MouldSolver<dim> *mould = problem.mould();
+    if (mould && !mould->probe_names().empty())
+      {
+        std::vector<std::string> columns{"time_s"};
+        for (const auto &n : mould->probe_names())
+          columns.push_back(n + "_C");
+        probe_csv = &out.csv("mould_probes", columns);
+      }
+    if (!restarting)
+      add_thermal_rows();
+  }
+
+
+
+  template <int dim>
+  std::vector<typename ParticleOutput<dim>::Field>
+  RunMonitor<dim>::casting_fields() const
+  {
+    std::vector<typename ParticleOutput<dim>::Field> f;
+    if (!with_solidification)
+      return f;
+    const auto &co = problem.heat_module()->solver().casting_outputs();
+    const auto &p  = sim.particles();
+    f.emplace_back("solidification_time_s",
+                   std::vector<double>(p.n_particles()));
+    f.emplace_back("niyama", std::vector<double>(p.n_particles()));
+    f.emplace_back("cooling_rate_K_per_s",
+                   std::vector<double>(p.n_particles()));
+    for (std::size_t i = 0; i < p.n_particles(); ++i)
+      {
+        // Records exist only for ids the thermal solver has seen: walls
+        // and the inlet buffer of a cavity that starts empty have none.
+        if (p.id[i] >= co.n_records())
+          {
+            f[0].second[i] = f[1].second[i] = f[2].second[i] = nan;
+            continue;
+          }
+        const auto &r  = co.record(p.id[i]);
+        f[0].second[i] = r.local_solidification_time();
+        f[1].second[i] = r.niyama;
+        f[2].second[i] = r.cooling_rate;
+      }
+    return f;
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::write_mould_collection() const
+  {
+    write_file_atomically(out.path("mould.pvd"), [&](std::ostream &o) {
+      dealii::DataOutBase::write_pvd_record(o, mould_records);
+    });
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::write_fields()
+  {
+    if (sim.time() == last_field_time)
+      return;
+    SectionTimer::Scope timer("output");
+    last_field_time = sim.time();
+    particle_output.write(sim.particles(), sim.time(), casting_fields());
+    if (const fem::MouldSolver<dim> *mould = problem.mould())
+      {
+        mould_records.emplace_back(
+          sim.time(),
+          mould->write_output(out.directory(),
+                              static_cast<unsigned>(mould_records.size())));
+        write_mould_collection();
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::add_ledger_row(const sph::Diagnostics &d)
+  {
+    // One row per instant: the final row is not repeated when the last
+    // step landed on an output time.
+    if (sim.time() == last_ledger_time)
+      return;
+    last_ledger_time = sim.time();
+    ledger->add_row({sim.time(),
+                     d.kinetic_energy,
+                     d.potential_energy,
+                     d.elastic_energy,
+                     d.mass_injected,
+                     d.mass_inside,
+                     d.mass_removed,
+                     d.fill_fraction,
+                     d.max_density_error,
+                     static_cast<double>(d.n_leaked)});
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::add_thermal_rows()
+  {
+    if (sim.time() == last_thermal_time)
+      return;
+    last_thermal_time                  = sim.time();
+    const fem::MouldSolver<dim> *mould = problem.mould();
+    if (thermal_csv)
+      {
+        const auto  &solver = problem.heat_module()->solver();
+        const auto  &l      = solver.ledger();
+        const double f      = solver.mean_solid_fraction(sim.particles());
+        thermal_csv->add_row(
+          {sim.time(),
+           l.content,
+           l.heat_to_walls,
+           f,
+           problem.coupling() ? problem.coupling()->interface_heat() : 0.,
+           mould ? mould->stored_energy() : 0.,
+           last_step_error});
+      }
+    if (probe_csv)
+      {
+        std::vector<double> row{sim.time()};
+        const auto          T = mould->probe_temperatures();
+        peak_probe.resize(T.size(), -std::numeric_limits<double>::infinity());
+        for (std::size_t k = 0; k < T.size(); ++k)
+          {
+            row.push_back(T[k] - 273.15);
+            peak_probe[k] = std::max(peak_probe[k], T[k] - 273.15);
+          }
+        probe_csv->add_row(row);
+      }
+    // Peaks: per probe, and over the cavity wall (the interface points).
+    // With the melt the only heat source, the maximum principle puts the
+    // mould's hottest point on that wall, so the interface maximum stands
+    // for the maximum over the field (to within the FE interpolation).
+    if (mould)
+      for (const double T : mould->interface_temperatures())
+        if (T - 273.15 > peak_wall)
+          {
+            peak_wall      = T - 273.15;
+            peak_wall_time = sim.time();
+          }
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::check_health(const sph::Diagnostics &d)
+  {
+    const std::string bad = first_non_finite(sim.particles());
+    if (!bad.empty())
+      {
+        std::ostringstream m;
+        m << "step " << sim.n_steps() << ", t = " << sim.time()
+          << " s: non-finite state: " << bad;
+        failure_text = m.str();
+        non_finite   = true;
+        return;
+      }
+    if (d.n_leaked == 0)
+      return;
+    const auto         w = leaks.find();
+    std::ostringstream m;
+    m << "step " << sim.n_steps() << ", t = " << sim.time() << " s: ";
+    if (w.outside || w.depth > sim.particle_spacing())
+      {
+        m << "a fluid particle left the mould: " << leaks.describe(w) << " ("
+          << d.n_leaked
+          << " fluid particle(s) more than half a spacing "
+             "behind a wall or outside the domain)";
+        failure_text = m.str();
+      }
+    else if (w.depth == 0.)
+      {
+        m << d.n_leaked << " fluid particle(s) left the mould (not located)";
+        failure_text = m.str();
+      }
+    else
+      {
+        // In the first wall row, not through it: counted.
+        if (n_wall_contact_checks == 0)
+          {
+            m << "warning: a fluid particle entered the first "
+                 "wall row (not through it; the run goes on): "
+              << leaks.describe(w);
+            out.log(m.str());
+          }
+        ++n_wall_contact_checks;
+        max_wall_contacts =
+          std::max<std::size_t>(max_wall_contacts, d.n_leaked);
+        deepest_wall_contact = std::max(deepest_wall_contact, w.depth);
+      }
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::track_solidification()
+  {
+    // Melt is fluid or frozen; the inlet buffer has not been poured yet.
+    if (!with_solidification)
+      return;
+    const auto &p      = sim.particles();
+    double      f_max  = 0.;
+    std::size_t n_melt = 0;
+    for (std::size_t i = 0; i < p.n_particles(); ++i)
+      if (p.kind[i] == sph::ParticleKind::fluid ||
+          p.kind[i] == sph::ParticleKind::frozen)
+        {
+          f_max = std::max(f_max, p.solid_fraction[i]);
+          ++n_melt;
+        }
+    max_solid = std::max(max_solid, f_max);
+    if (f_max > 0. && std::isnan(time_first_solid))
+      time_first_solid = sim.time();
+    if (n_melt > 0 && std::isnan(time_fully_solid) &&
+        problem.heat_module()->solver().mean_solid_fraction(p) >= 1. - 1e-12)
+      time_fully_solid = sim.time();
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::track_fill(const sph::Diagnostics &d)
+  {
+    if (!with_fill)
+      return;
+    fill_max = std::max(fill_max, d.fill_fraction);
+    if (std::isnan(fill_time) && d.fill_fraction >= fill_threshold)
+      {
+        fill_time = sim.time();
+        std::ostringstream m;
+        m << "t = " << sim.time() << " s: the fill region is "
+          << fill_threshold * 100 << " % full (fill time)";
+        out.log(m.str());
+      }
+  }
+
+
+
+  template <int dim>
+  bool
+  RunMonitor<dim>::after_step(const unsigned long sph_steps_before)
+  {
+    if (const auto *coupler = problem.coupling())
+      last_step_error = coupler->ledger().n_steps() > 0 ?
+                          coupler->ledger().max_step_relative_error() :
+                          0.;
+    particle_steps +=
+      (sim.n_steps() - sph_steps_before) * sim.particles().n_particles();
+
+    // Health check after every step (every coupling step, i.e. every K SPH
+    // steps, with a mould): one pass over the particles, a few per cent of
+    // a step. A NaN or a leaked particle stops the run here, with the
+    // particle named, before it spreads into output.
+    const sph::Diagnostics d = sim.diagnostics();
+    if (d.mass_injected > 0)
+      max_mass_error =
+        std::max(max_mass_error,
+                 std::abs(d.mass_injected - d.mass_inside - d.mass_removed) /
+                   d.mass_injected);
+    check_health(d);
+    if (!failure_text.empty())
+      {
+        add_ledger_row(d);
+        return false;
+      }
+    track_fill(d);
+    track_solidification();
+
+    const bool probe_now = sim.time() >= next_probe - 1e-15;
+    const bool field_now =
+      schedule.field_interval > 0 && sim.time() >= next_field - 1e-15;
+    if (probe_now || field_now)
+      {
+        SectionTimer::Scope timer("output");
+        add_ledger_row(d);
+        add_thermal_rows();
+        while (next_probe <= sim.time())
+          next_probe +=
+            schedule.probe_interval > 0 ? schedule.probe_interval : 1e300;
+      }
+    if (field_now)
+      {
+        write_fields();
+        out.flush_csv();
+        // Past Flow/End time the melt rests and changes slowly.
+        const double flow_end = problem.scene_settings().flow_end_time;
+        const double interval = schedule.rest_interval > 0. && flow_end > 0. &&
+                                    sim.time() >= flow_end ?
+                                  schedule.rest_interval :
+                                  schedule.field_interval;
+        while (next_field <= sim.time())
+          next_field += interval;
+      }
+    ++loop_steps;
+    return true;
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::finish()
+  {
+    if (!non_finite)
+      {
+        // The last state (also of a leak: where the particle went is the
+        // diagnostic ParaView shows).
+        if (failure_text.empty())
+          add_ledger_row(sim.diagnostics());
+        add_thermal_rows();
+        write_fields();
+      }
+    out.flush_csv();
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::add_failure_note(const std::string &note)
+  {
+    failure_text += note;
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::save_state(StateArchive &a, const double wall_this_run) const
+  {
+    put_records(a, "run/particle_output", particle_output.collection());
+    put_records(a, "run/mould_output", mould_records);
+    put_rows(a, "run/csv/ledger", *ledger);
+    if (thermal_csv)
+      put_rows(a, "run/csv/thermal", *thermal_csv);
+    if (probe_csv)
+      put_rows(a, "run/csv/mould_probes", *probe_csv);
+    a.put_reals("run/schedule",
+                {last_field_time,
+                 last_ledger_time,
+                 last_thermal_time,
+                 next_field,
+                 next_probe});
+    a.put_reals("run/initial_mechanical_energy",
+                {initial.kinetic_energy,
+                 initial.potential_energy,
+                 initial.elastic_energy});
+    a.put_reals("run/milestones",
+                {time_fully_solid,
+                 time_first_solid,
+                 max_solid,
+                 peak_wall,
+                 peak_wall_time,
+                 last_step_error,
+                 fill_time,
+                 fill_max,
+                 deepest_wall_contact,
+                 max_mass_error});
+    a.put_reals("run/peak_probe", peak_probe);
+    a.put_integers("run/counters",
+                   {static_cast<std::int64_t>(n_wall_contact_checks),
+                    static_cast<std::int64_t>(max_wall_contacts),
+                    static_cast<std::int64_t>(particle_steps),
+                    static_cast<std::int64_t>(loop_steps)});
+    // Not state proper: the wall time that a restart adds up.
+    a.put_real("run/wall_time_s", wall_before + wall_this_run);
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::load_state(const StateArchive &a,
+                              const std::string  &saved_in)
+  {
+    particle_output.restore_collection(get_records(a, "run/particle_output"));
+    mould_records = get_records(a, "run/mould_output");
+    if (problem.mould())
+      write_mould_collection();
+    const unsigned int n_mould = static_cast<unsigned>(mould_records.size());
+    remove_files_after(out.directory(),
+                       "particles",
+                       particle_output.n_outputs());
+    remove_files_after(out.directory(), "mould", n_mould);
+    copy_files_before(saved_in,
+                      out.directory(),
+                      "particles",
+                      particle_output.n_outputs());
+    copy_files_before(saved_in, out.directory(), "mould", n_mould);
+    get_rows(a, "run/csv/ledger", *ledger);
+    if (thermal_csv)
+      get_rows(a, "run/csv/thermal", *thermal_csv);
+    if (probe_csv)
+      get_rows(a, "run/csv/mould_probes", *probe_csv);
+    const auto &schedule_state = a.reals("run/schedule");
+    last_field_time            = schedule_state.at(0);
+    last_ledger_time           = schedule_state.at(1);
+    last_thermal_time          = schedule_state.at(2);
+    next_field                 = schedule_state.at(3);
+    next_probe                 = schedule_state.at(4);
+    const auto &e0             = a.reals("run/initial_mechanical_energy");
+    initial.kinetic_energy     = e0.at(0);
+    initial.potential_energy   = e0.at(1);
+    initial.elastic_energy     = e0.at(2);
+    const auto &m              = a.reals("run/milestones");
+    time_fully_solid           = m.at(0);
+    time_first_solid           = m.at(1);
+    max_solid                  = m.at(2);
+    peak_wall                  = m.at(3);
+    peak_wall_time             = m.at(4);
+    last_step_error            = m.at(5);
+    fill_time                  = m.at(6);
+    fill_max                   = m.at(7);
+    deepest_wall_contact       = m.at(8);
+    max_mass_error             = m.at(9);
+    peak_probe                 = a.reals("run/peak_probe");
+    const auto &c              = a.integers("run/counters");
+    n_wall_contact_checks      = static_cast<std::size_t>(c.at(0));
+    max_wall_contacts          = static_cast<std::size_t>(c.at(1));
+    particle_steps             = static_cast<unsigned long long>(c.at(2));
+    loop_steps                 = static_cast<unsigned long>(c.at(3));
+    wall_before                = a.real("run/wall_time_s");
+    // The series as they stood at the checkpoint: rows a killed run wrote
+    // after it vanish now.
+    out.flush_csv();
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::summarise_energy(nlohmann::json &s) const
+  {
+    const auto *coupler = problem.coupling();
+    if (coupler && problem.coupling_settings().scheme ==
+                     coupling::CouplingScheme::implicit_fixed_point)
+      {
+        const unsigned n         = coupler->ledger().n_steps();
+        s["coupling_iterations"] = {
+          {"total", coupler->total_iterations()},
+          {"max_per_step", coupler->max_iterations_per_step()},
+          {"mean_per_step",
+           n > 0 ? static_cast<double>(coupler->total_iterations()) / n : 0.},
+          {"unconverged_steps", coupler->n_unconverged_steps()}};
+      }
+    if (coupler)
+      {
+        const auto &l                      = coupler->ledger();
+        s["energy_balance_relative_error"] = l.max_step_relative_error();
+        s["energy_ledger_J"] = {{"melt_change", l.melt_energy_change()},
+                                {"mould_change", l.mould_energy_change()},
+                                {"outer_loss", l.outer_heat_loss()},
+                                {"interface_heat", coupler->interface_heat()},
+                                {"run_relative_error", l.run_relative_error()},
+                                {"max_step_relative_error",
+                                 l.max_step_relative_error()}};
+      }
+    else if (problem.heat_module())
+      {
+        const auto &l = problem.heat_module()->solver().ledger();
+        s["energy_balance_relative_error"] = std::abs(l.relative_imbalance());
+        s["energy_ledger_J"] = {{"initial_content", l.initial_content},
+                                {"content", l.content},
+                                {"heat_to_walls", l.heat_to_walls},
+                                {"net_inflow", l.net_inflow}};
+      }
+    else
+      s["energy_balance_relative_error"] = nullptr;
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::summarise_casting(nlohmann::json &s) const
+  {
+    if (const auto &heat = problem.heat_module())
+      {
+        s["mean_solid_fraction"] =
+          heat->solver().mean_solid_fraction(sim.particles());
+        s["time_to_full_solidification_s"] = std::isnan(time_fully_solid) ?
+                                               nlohmann::json(nullptr) :
+                                               nlohmann::json(time_fully_solid);
+        s["frozen_particles"]              = heat->solver().n_frozen();
+      }
+    if (with_solidification)
+      {
+        s["solidification_start_s"] = number_or_null(time_first_solid);
+        s["solid_fraction_max"]     = max_solid;
+      }
+    if (with_fill)
+      {
+        s["fill_time_s"]         = number_or_null(fill_time);
+        s["fill_time_threshold"] = fill_threshold;
+        s["fill_fraction_max"]   = fill_max;
+      }
+    s["wall_contacts"] = {{"checks_with_contact", n_wall_contact_checks},
+                          {"max_particles", max_wall_contacts},
+                          {"deepest_m", deepest_wall_contact}};
+    s["health_check_interval_steps"] =
+      problem.coupling() ?
+        problem.coupling_settings().sph_steps_per_coupling_step :
+        1u;
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::summarise_mould(nlohmann::json &s) const
+  {
+    const fem::MouldSolver<dim> *mould = problem.mould();
+    if (!mould)
+      return;
+    s["mould_cells"]         = mould->n_cells();
+    double         peak      = -std::numeric_limits<double>::infinity();
+    nlohmann::json per_probe = nlohmann::json::object();
+    const auto     names     = mould->probe_names();
+    for (std::size_t k = 0; k < peak_probe.size() && k < names.size(); ++k)
+      {
+        per_probe[names[k]] = number_or_null(peak_probe[k]);
+        peak                = std::max(peak, peak_probe[k]);
+      }
+    s["peak_mould_probe_temperature_C"]  = number_or_null(peak);
+    s["peak_mould_probe_temperatures_C"] = per_probe;
+    s["peak_mould_wall_temperature_C"]   = number_or_null(peak_wall);
+    s["peak_mould_wall_time_s"]          = number_or_null(peak_wall_time);
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::write_summary(const double wall)
+  {
+    const sph::Diagnostics d     = sim.diagnostics();
+    const auto            *mould = problem.mould();
+    auto                  &s     = out.summary();
+    s["dim"]                     = dim;
+    s["status"] = failure_text.empty() ? "completed" : "failed";
+    if (!failure_text.empty())
+      s["failure"] = failure_text;
+    s["end_time_s"]                = sim.time();
+    s["steps"]                     = sim.n_steps();
+    s["wall_time_s"]               = wall;
+    s["particles"]                 = sim.particles().n_particles();
+    s["fluid_particles"]           = sim.n_fluid_particles();
+    s["mould_dofs"]                = mould ? mould->n_dofs() : 0ul;
+    s["particle_steps_per_second"] = wall > 0 ? particle_steps / wall : 0.;
+    s["peak_memory_bytes"]         = peak_memory_bytes();
+    s["profile"]                   = run_profile_json();
+    s["bytes_per_particle"]        = sim.bytes_per_particle();
+    summarise_energy(s);
+    summarise_casting(s);
+    summarise_mould(s);
+    s["mass_balance_relative_error"] = max_mass_error;
+    s["mass_ledger_kg"]              = {{"injected", d.mass_injected},
+                                        {"inside", d.mass_inside},
+                                        {"removed", d.mass_removed}};
+    s["mechanical_energy_J"]         = {
+              {"initial",
+               initial.kinetic_energy + initial.potential_energy +
+                 initial.elastic_energy},
+              {"final", d.kinetic_energy + d.potential_energy + d.elastic_energy}};
+    s["leaked_particles"] = d.n_leaked;
+    s["fill_fraction"]    = d.fill_fraction;
+    s["physics"]          = sim.physics();
+    nlohmann::json probes = nlohmann::json::object();
+    const auto     names  = sim.probe_names();
+    const auto     times  = sim.probe_arrival_times();
+    for (std::size_t i = 0; i < names.size(); ++i)
+      probes[names[i]] = number_or_null(times[i]);
+    s["probe_arrival_times_s"] = probes;
+    if (!s.contains("errors"))
+      s["errors"] = nlohmann::json::object();
+    out.write_summary();
+    log_summary(s, wall);
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::log_summary(const nlohmann::json &s, const double wall)
+  {
+    // The figures of the run, in the log too (summary.json has them all).
+    auto fmt = [](const nlohmann::json &v, const char *unit) {
+      std::ostringstream t;
+      if (v.is_null())
+        t << "not reached";
+      else
+        t << v.get<double>() << unit;
+      return t.str();
+    };
+    const sph::Diagnostics d       = sim.diagnostics();
+    const auto            *coupler = problem.coupling();
+    std::ostringstream     m;
+    m << "summary: " << sim.particles().n_particles() << " particles ("
+      << sim.n_fluid_particles() << " fluid), " << sim.n_steps()
+      << " steps, wall time " << wall << " s";
+    if (with_fill)
+      m << "\n  fill time (fill fraction >= " << fill_threshold
+        << "): " << fmt(s["fill_time_s"], " s") << ", final fill fraction "
+        << d.fill_fraction << ", largest " << fill_max;
+    if (s.contains("solidification_start_s"))
+      m << "\n  solidification: first solid "
+        << fmt(s["solidification_start_s"], " s") << ", fully solid "
+        << fmt(s["time_to_full_solidification_s"], " s")
+        << ", mean solid fraction " << s["mean_solid_fraction"].get<double>()
+        << ", largest " << max_solid;
+    if (!s["energy_balance_relative_error"].is_null())
+      m << "\n  energy ledger: largest relative error per "
+        << (coupler ? "coupling step " : "run ")
+        << s["energy_balance_relative_error"].get<double>();
+    if (coupler)
+      m << " (whole run " << coupler->ledger().run_relative_error()
+        << "), heat into the mould " << coupler->interface_heat() << " J";
+    m << "\n  mass ledger: injected " << d.mass_injected << " kg, inside "
+      << d.mass_inside << " kg, removed " << d.mass_removed
+      << " kg, largest relative error " << max_mass_error;
+    if (problem.mould())
+      {
+        m << "\n  peak mould temperatures: cavity wall "
+          << fmt(s["peak_mould_wall_temperature_C"], " °C");
+        for (const auto &[name, T] :
+             s["peak_mould_probe_temperatures_C"].items())
+          m << ", " << name << " " << fmt(T, " °C");
+      }
+    out.log(m.str());
+  }
+
+
+
+  template class RunMonitor<2>;
+  template class RunMonitor<3>;
+} // namespace sphcast
