@@ -90,8 +90,7 @@ namespace sphcast
       BenchTable
       dam_break(const CommandLine &cl)
       {
-        const std::string front =
-          find_file({"data/martin_moyce_1952.csv"});
+        const std::string front = find_file({"data/martin_moyce_1952.csv"});
         const std::string height =
           find_file({"data/martin_moyce_1952_residual_height.csv"});
         if (front.empty() || height.empty())
@@ -307,14 +306,11 @@ namespace sphcast
           {pass ? 1. : 0., value, limit, at_least ? 1. : 0., wall});
       }
 
-      /// The hard cases: pass or fail with their figures.
-      BenchTable
-      stability(const CommandLine &cl)
+      /// The jet into a gap (issue 3), at the default and with the Riemann wall
+      /// pressure.
+      void
+      stability_jets(BenchTable &t)
       {
-        BenchTable t;
-        t.label_column = "check";
-        t.columns      = {
-               "passed", "value", "limit", "limit_is_minimum", "wall_time_s"};
         // Issue 3's requirements, unchanged, for two set-ups: the default
         // (Adami walls, c0 = 10 v: FAILS, the water hammer alone is v/c0)
         // and the Riemann wall pressure at c0 = 20 v (passes).
@@ -344,6 +340,13 @@ namespace sphcast
             check(
               t, name + "mass_ledger_error", f.mass_ledger_error, 1e-12, wall);
           }
+      }
+
+      /// The copper chills: SPH against A356, and the coupled chill beside
+      /// sand.
+      void
+      stability_chills(BenchTable &t, const CommandLine &cl)
+      {
         {
           const Stopwatch watch;
           const auto      f    = copper_chill_against_a356(3.);
@@ -389,6 +392,12 @@ namespace sphcast
                   }
               }
         }
+      }
+
+      /// Narrow freezing ranges, lever rule and Scheil.
+      void
+      stability_freezing(BenchTable &t)
+      {
         for (const auto model : {sph::SolidFractionModel::lever_rule,
                                  sph::SolidFractionModel::scheil})
           {
@@ -415,6 +424,12 @@ namespace sphcast
                   wall,
                   true);
           }
+      }
+
+      /// The long runs: a resting water column and a long dam break.
+      void
+      stability_long_runs(BenchTable &t, const CommandLine &cl)
+      {
         {
           // The issue's 20 s of a resting water column (quick: 2 s) at the
           // spacing of the viscous test's column (H/40; the 20 s test runs
@@ -480,6 +495,20 @@ namespace sphcast
                 1e-2,
                 wall);
         }
+      }
+
+      /// The hard cases: pass or fail with their figures.
+      BenchTable
+      stability(const CommandLine &cl)
+      {
+        BenchTable t;
+        t.label_column = "check";
+        t.columns      = {
+               "passed", "value", "limit", "limit_is_minimum", "wall_time_s"};
+        stability_jets(t);
+        stability_chills(t, cl);
+        stability_freezing(t);
+        stability_long_runs(t, cl);
         return t;
       }
     } // namespace

@@ -60,77 +60,156 @@ namespace sphcast
       return p;
     }
 
-    template <int dim>
-    int
-    run_mould(dealii::ParameterHandler &prm,
-              const CommandLine        &cl,
-              const std::string        &file,
-              const fem::MouldSettings &settings)
+    /// The Time and Output settings of a mould case.
+    struct MouldRunSettings
     {
-      const MPI_Comm comm = MPI_COMM_WORLD;
-      const bool     root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+      /// Time/End time [s], or the cycles' duration.
+      double end_time = 0.;
+      /// Time/Time step [s].
+      double max_step = 0.;
+      /// Output/Interval and Output/Probe interval [s].
+      double field_interval = 0., probe_interval = 0.;
+    };
+
+    /// Read and check the Time and Output sections of @p prm for @p settings.
+    MouldRunSettings
+    read_mould_run_settings(dealii::ParameterHandler &prm,
+                            const std::string        &file,
+                            const fem::MouldSettings &settings)
+    {
+      MouldRunSettings r;
       prm.enter_subsection("Time");
-      double       end_time = prm.get_double("End time");
-      const double max_step = prm.get_double("Time step");
+      r.end_time = prm.get_double("End time");
+      r.max_step = prm.get_double("Time step");
       prm.leave_subsection();
       prm.enter_subsection("Output");
-      const double field_interval = prm.get_double("Interval");
-      const double probe_interval = prm.get_double("Probe interval");
+      r.field_interval = prm.get_double("Interval");
+      r.probe_interval = prm.get_double("Probe interval");
       prm.leave_subsection();
-      if (!(max_step > 0.))
+      if (!(r.max_step > 0.))
         throw InputError(file,
                          "Time/Time step",
                          "the mould solver needs a positive time step",
                          "> 0 [s]");
-      const bool   cycling = settings.n_cycles > 0;
-      const double period  = settings.cycle_period();
-      if (cycling)
-        end_time = settings.n_cycles * period;
-      if (!(end_time > 0.))
+      if (settings.n_cycles > 0)
+        r.end_time = settings.n_cycles * settings.cycle_period();
+      if (!(r.end_time > 0.))
         throw InputError(file, "Time/End time", "must be positive", "> 0 [s]");
+      return r;
+    }
 
-      // Every check of the input (mesh, groups, probes) happens here, before
-      // the output directory exists.
-      fem::MouldSolver<dim> solver(settings, comm);
+    /**
+     * One run of `sphcast mould`: the solver, its series (probes, ledger,
+     * die cycles; written by the root rank) and fields, the time loop and
+     * the summary.
+     */
+    template <int dim>
+    class MouldRun
+    {
+    public:
+      /// Build the solver (every check of the input happens here, before
+      /// the output directory exists), then the output.
+      MouldRun(dealii::ParameterHandler &prm,
+               const CommandLine        &cl,
+               const std::string        &file,
+               const fem::MouldSettings &settings);
 
-      const std::string          case_name = prm.get("Case name");
-      const std::string          directory = output_directory(prm, cl);
-      std::unique_ptr<RunOutput> out;
+      /// The time loop and the summary; returns the exit status.
+      int
+      run();
+
+    private:
+      /// The first line of the log.
+      void
+      log_start(const std::string &file);
+
+      /// The probe and ledger rows now; returns the stored energy [J].
+      double
+      record();
+
+      /// The mould's fields now, with the PVD collection.
+      void
+      write_fields();
+
+      /// The next step: Time/Time step, landing on the end and on every
+      /// phase change of a die cycle.
+      double
+      next_step() const;
+
+      /// Close the die cycle that ended now: its probes and the change from
+      /// the previous cycle.
+      void
+      end_cycle();
+
+      /// Fill and write summary.json; returns the exit status.
+      int
+      write_summary(const std::string &failure);
+
+      const MPI_Comm                              comm = MPI_COMM_WORLD;
+      const bool                                  root;
+      const fem::MouldSettings                   &settings;
+      const MouldRunSettings                      timing;
+      const bool                                  cycling;
+      const double                                period;
+      const double                                eps;
+      fem::MouldSolver<dim>                       solver;
+      const std::string                           case_name;
+      const std::string                           directory;
+      std::unique_ptr<RunOutput>                  out;
+      std::vector<std::string>                    names;
+      CsvSeries                                  *probes     = nullptr;
+      CsvSeries                                  *ledger     = nullptr;
+      CsvSeries                                  *cycles_csv = nullptr;
+      double                                      e0         = 0.;
+      std::vector<std::pair<double, std::string>> records;
+      std::unique_ptr<Progress>                   progress;
+      unsigned long                               steps = 0;
+      nlohmann::json      cycle_results = nlohmann::json::array();
+      std::vector<double> previous_cycle;
+      double              last_change = -1.;
+      unsigned int        cycle       = 0;
+    };
+
+
+
+    template <int dim>
+    MouldRun<dim>::MouldRun(dealii::ParameterHandler &prm,
+                            const CommandLine        &cl,
+                            const std::string        &file,
+                            const fem::MouldSettings &settings)
+      : root(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+      , settings(settings)
+      , timing(read_mould_run_settings(prm, file, settings))
+      , cycling(settings.n_cycles > 0)
+      , period(settings.cycle_period())
+      , eps(1e-9 * std::max(timing.end_time, 1.))
+      , solver(settings, comm)
+      , case_name(prm.get("Case name"))
+      , directory(output_directory(prm, cl))
+      , names(solver.probe_names())
+    {
       if (root)
         {
           out = std::make_unique<RunOutput>(directory, case_name);
           out->write_parameters(prm);
-          std::ostringstream s;
-          s << "sphcast mould " << file << ": " << dim << "D, "
-            << solver.n_cells() << " cells, " << solver.n_dofs() << " DoFs (Q"
-            << settings.fe_degree << "), "
-            << dealii::Utilities::MPI::n_mpi_processes(comm) << " MPI rank(s), "
-            << (settings.time_scheme == fem::TimeScheme::arkode ?
-                  "ARKODE" :
-                  "theta = " + std::to_string(settings.theta))
-            << ", dt = " << max_step << " s, end " << end_time << " s";
-          if (cycling)
-            s << " (" << settings.n_cycles << " die cycles of " << period
-              << " s; Time/End time is not used)";
-          s << ", output in " << directory;
-          out->log(s.str());
+          log_start(file);
         }
       MPI_Barrier(comm);
 
-      const auto               names         = solver.probe_names();
       std::vector<std::string> probe_columns = {"time_s"};
       for (const auto &n : names)
         probe_columns.push_back(n + "_C");
-      CsvSeries *probes = root ? &out->csv("probes", probe_columns) : nullptr;
-      CsvSeries *ledger = root ? &out->csv("ledger",
-                                           {"time_s",
-                                            "stored_energy_J",
-                                            "boundary_inflow_J",
-                                            "balance_error_J",
-                                            "cg_iterations",
-                                            "nonlinear_iterations"}) :
-                                 nullptr;
-      CsvSeries *cycles_csv = nullptr;
+      if (root)
+        {
+          probes = &out->csv("probes", probe_columns);
+          ledger = &out->csv("ledger",
+                             {"time_s",
+                              "stored_energy_J",
+                              "boundary_inflow_J",
+                              "balance_error_J",
+                              "cg_iterations",
+                              "nonlinear_iterations"});
+        }
       if (root && cycling)
         {
           std::vector<std::string> columns = {"cycle",
@@ -140,82 +219,167 @@ namespace sphcast
             columns.push_back(n + "_C");
           cycles_csv = &out->csv("cycles", columns);
         }
+      e0 = solver.stored_energy();
+    }
 
-      const double e0     = solver.stored_energy();
-      auto         record = [&]() {
-        const auto   T = solver.probe_temperatures();
-        const double e = solver.stored_energy();
-        if (root)
-          {
-            std::vector<double> row = {solver.time()};
-            for (const double v : T)
-              row.push_back(v - 273.15);
-            probes->add_row(row);
-            ledger->add_row({solver.time(),
-                             e - e0,
-                             solver.boundary_heat_inflow(),
-                             (e - e0) - solver.boundary_heat_inflow() -
-                               solver.source_heat() -
-                               solver.refinement_energy_change(),
-                             double(solver.last_linear_iterations()),
-                             double(solver.last_nonlinear_iterations())});
-          }
-        return e;
-      };
 
-      std::vector<std::pair<double, std::string>> records;
-      auto                                        write_fields = [&]() {
-        if (!settings.write_fields)
-          return;
-        const std::string name = solver.write_output(directory, records.size());
-        records.emplace_back(solver.time(), name);
-        if (root)
-          write_file_atomically(
-            (std::filesystem::path(directory) / "mould.pvd").string(),
-            [&](std::ostream &o) {
-              dealii::DataOutBase::write_pvd_record(o, records);
-            });
-      };
+
+    template <int dim>
+    void
+    MouldRun<dim>::log_start(const std::string &file)
+    {
+      std::ostringstream s;
+      s << "sphcast mould " << file << ": " << dim << "D, " << solver.n_cells()
+        << " cells, " << solver.n_dofs() << " DoFs (Q" << settings.fe_degree
+        << "), " << dealii::Utilities::MPI::n_mpi_processes(comm)
+        << " MPI rank(s), "
+        << (settings.time_scheme == fem::TimeScheme::arkode ?
+              "ARKODE" :
+              "theta = " + std::to_string(settings.theta))
+        << ", dt = " << timing.max_step << " s, end " << timing.end_time
+        << " s";
+      if (cycling)
+        s << " (" << settings.n_cycles << " die cycles of " << period
+          << " s; Time/End time is not used)";
+      s << ", output in " << directory;
+      out->log(s.str());
+    }
+
+
+
+    template <int dim>
+    double
+    MouldRun<dim>::record()
+    {
+      const auto   T = solver.probe_temperatures();
+      const double e = solver.stored_energy();
+      if (root)
+        {
+          std::vector<double> row = {solver.time()};
+          for (const double v : T)
+            row.push_back(v - 273.15);
+          probes->add_row(row);
+          ledger->add_row({solver.time(),
+                           e - e0,
+                           solver.boundary_heat_inflow(),
+                           (e - e0) - solver.boundary_heat_inflow() -
+                             solver.source_heat() -
+                             solver.refinement_energy_change(),
+                           double(solver.last_linear_iterations()),
+                           double(solver.last_nonlinear_iterations())});
+        }
+      return e;
+    }
+
+
+
+    template <int dim>
+    void
+    MouldRun<dim>::write_fields()
+    {
+      if (!settings.write_fields)
+        return;
+      const std::string name = solver.write_output(directory, records.size());
+      records.emplace_back(solver.time(), name);
+      if (root)
+        write_file_atomically(
+          (std::filesystem::path(directory) / "mould.pvd").string(),
+          [&](std::ostream &o) {
+            dealii::DataOutBase::write_pvd_record(o, records);
+          });
+    }
+
+
+
+    template <int dim>
+    double
+    MouldRun<dim>::next_step() const
+    {
+      const double t  = solver.time();
+      double       dt = std::min(timing.max_step, timing.end_time - t);
+      if (cycling)
+        {
+          // Land exactly on every phase change, so that each step belongs
+          // to one phase.
+          double boundary = std::floor(t / period + 1e-12) * period;
+          for (const auto &phase : settings.cycle_phases)
+            {
+              boundary += phase.duration;
+              if (boundary > t + eps)
+                break;
+            }
+          dt = std::min(dt, boundary - t);
+        }
+      return dt;
+    }
+
+
+
+    template <int dim>
+    void
+    MouldRun<dim>::end_cycle()
+    {
+      ++cycle;
+      const auto     T = solver.probe_temperatures();
+      nlohmann::json c;
+      c["cycle"]    = cycle;
+      c["time_s"]   = solver.time();
+      double change = 0.;
+      for (unsigned int i = 0; i < T.size(); ++i)
+        {
+          c["probes_C"][names[i]] = T[i] - 273.15;
+          if (!previous_cycle.empty())
+            change = std::max(change, std::abs(T[i] - previous_cycle[i]));
+        }
+      c["max_change_K"] = previous_cycle.empty() ? nlohmann::json(nullptr) :
+                                                   nlohmann::json(change);
+      if (!previous_cycle.empty())
+        last_change = change;
+      cycle_results.push_back(c);
+      if (root)
+        {
+          std::vector<double> row = {double(cycle),
+                                     solver.time(),
+                                     previous_cycle.empty() ? std::nan("") :
+                                                              change};
+          for (const double v : T)
+            row.push_back(v - 273.15);
+          cycles_csv->add_row(row);
+          std::ostringstream s;
+          s << "cycle " << cycle << " ends at " << solver.time() << " s";
+          if (!previous_cycle.empty())
+            s << ": largest probe change from the previous cycle " << change
+              << " K";
+          out->log(s.str());
+        }
+      previous_cycle = T;
+    }
+
+
+
+    template <int dim>
+    int
+    MouldRun<dim>::run()
+    {
       record();
       write_fields();
-
-      std::unique_ptr<Progress> progress;
       if (root)
-        progress = std::make_unique<Progress>(end_time, case_name, std::cout);
-      double         next_field = field_interval > 0 ? field_interval : 1e300;
-      double         next_probe = probe_interval;
-      unsigned long  steps      = 0;
-      std::string    failure;
-      nlohmann::json cycle_results = nlohmann::json::array();
-      std::vector<double> previous_cycle;
-      double              last_change = -1.;
-      unsigned int        cycle       = 0;
-      const double        eps         = 1e-9 * std::max(end_time, 1.);
+        progress =
+          std::make_unique<Progress>(timing.end_time, case_name, std::cout);
+      double next_field =
+        timing.field_interval > 0 ? timing.field_interval : 1e300;
+      double      next_probe = timing.probe_interval;
+      std::string failure;
       try
         {
-          while (solver.time() < end_time - eps)
+          while (solver.time() < timing.end_time - eps)
             {
-              const double t  = solver.time();
-              double       dt = std::min(max_step, end_time - t);
-              if (cycling)
-                {
-                  // Land exactly on every phase change, so that each step
-                  // belongs to one phase.
-                  double boundary = std::floor(t / period + 1e-12) * period;
-                  for (const auto &phase : settings.cycle_phases)
-                    {
-                      boundary += phase.duration;
-                      if (boundary > t + eps)
-                        break;
-                    }
-                  dt = std::min(dt, boundary - t);
-                }
-              solver.advance(dt);
+              solver.advance(next_step());
               ++steps;
               if (root)
                 progress->update(solver.time(), steps);
               if (solver.time() >= next_probe - eps ||
-                  solver.time() >= end_time - eps)
+                  solver.time() >= timing.end_time - eps)
                 {
                   const double e = record();
                   if (!std::isfinite(e))
@@ -225,57 +389,19 @@ namespace sphcast
                       break;
                     }
                   while (next_probe <= solver.time() + eps)
-                    next_probe += probe_interval > 0 ? probe_interval : 1e300;
+                    next_probe +=
+                      timing.probe_interval > 0 ? timing.probe_interval : 1e300;
                 }
               if (cycling &&
                   std::abs(solver.time() - (cycle + 1) * period) < eps)
-                {
-                  ++cycle;
-                  const auto     T = solver.probe_temperatures();
-                  nlohmann::json c;
-                  c["cycle"]    = cycle;
-                  c["time_s"]   = solver.time();
-                  double change = 0.;
-                  for (unsigned int i = 0; i < T.size(); ++i)
-                    {
-                      c["probes_C"][names[i]] = T[i] - 273.15;
-                      if (!previous_cycle.empty())
-                        change =
-                          std::max(change, std::abs(T[i] - previous_cycle[i]));
-                    }
-                  c["max_change_K"] = previous_cycle.empty() ?
-                                        nlohmann::json(nullptr) :
-                                        nlohmann::json(change);
-                  if (!previous_cycle.empty())
-                    last_change = change;
-                  cycle_results.push_back(c);
-                  if (root)
-                    {
-                      std::vector<double> row = {double(cycle),
-                                                 solver.time(),
-                                                 previous_cycle.empty() ?
-                                                   std::nan("") :
-                                                   change};
-                      for (const double v : T)
-                        row.push_back(v - 273.15);
-                      cycles_csv->add_row(row);
-                      std::ostringstream s;
-                      s << "cycle " << cycle << " ends at " << solver.time()
-                        << " s";
-                      if (!previous_cycle.empty())
-                        s << ": largest probe change from the previous cycle "
-                          << change << " K";
-                      out->log(s.str());
-                    }
-                  previous_cycle = T;
-                }
+                end_cycle();
               if (solver.time() >= next_field - eps)
                 {
                   write_fields();
                   if (root)
                     out->flush_csv();
                   while (next_field <= solver.time() + eps)
-                    next_field += field_interval;
+                    next_field += timing.field_interval;
                 }
             }
         }
@@ -288,7 +414,15 @@ namespace sphcast
       if (failure.empty() &&
           (records.empty() || records.back().first < solver.time()))
         write_fields();
+      return write_summary(failure);
+    }
 
+
+
+    template <int dim>
+    int
+    MouldRun<dim>::write_summary(const std::string &failure)
+    {
       const double de = solver.stored_energy() - e0;
       const double q  = solver.boundary_heat_inflow() + solver.source_heat() +
                        solver.refinement_energy_change();
@@ -362,7 +496,7 @@ namespace sphcast
     const fem::MouldSettings settings =
       fem::parse_mould_parameters(prm, file, true);
     if (settings.dim == 2)
-      return run_mould<2>(prm, cl, file, settings);
-    return run_mould<3>(prm, cl, file, settings);
+      return MouldRun<2>(prm, cl, file, settings).run();
+    return MouldRun<3>(prm, cl, file, settings).run();
   }
 } // namespace sphcast

@@ -166,8 +166,9 @@ namespace sphcast
     }
   } // namespace
 
-  void
-  declare_sph_parameters(dealii::ParameterHandler &prm)
+  /// Declare `subsection Geometry`.
+  static void
+  declare_geometry_parameters(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Geometry");
     prm.declare_entry("Particle spacing",
@@ -244,7 +245,12 @@ namespace sphcast
       Double(1.),
       "Refuse scenes with more particles (catches a mistyped scale) [-].");
     prm.leave_subsection();
+  }
 
+  /// Declare `subsection Flow`.
+  static void
+  declare_flow_parameters(dealii::ParameterHandler &prm)
+  {
     prm.enter_subsection("Flow");
     prm.declare_entry(
       "Enabled",
@@ -383,7 +389,12 @@ namespace sphcast
                       Integer(0, 1024),
                       "OpenMP threads; 0: OMP_NUM_THREADS.");
     prm.leave_subsection();
+  }
 
+  /// Declare `subsection Melt`, `Inflow`, `Outflow` and `Probes`.
+  static void
+  declare_melt_and_inflow_parameters(dealii::ParameterHandler &prm)
+  {
     prm.enter_subsection("Melt");
     prm.declare_entry(
       "Density",
@@ -447,16 +458,20 @@ namespace sphcast
     prm.leave_subsection();
   }
 
-  sph::SceneSettings
-  parse_sph_parameters(dealii::ParameterHandler &prm, const std::string &file)
+  void
+  declare_sph_parameters(dealii::ParameterHandler &prm)
   {
-    sph::SceneSettings s;
-    const int          dim = static_cast<int>(prm.get_integer("Dimension"));
-    s.dimension            = dim;
-    const std::string dir  = file.find('/') == std::string::npos ?
-                               "" :
-                               file.substr(0, file.rfind('/') + 1);
+    declare_geometry_parameters(prm);
+    declare_flow_parameters(prm);
+    declare_melt_and_inflow_parameters(prm);
+  }
 
+  /// Read `subsection Melt` into @p s.
+  static void
+  parse_melt_parameters(dealii::ParameterHandler &prm,
+                        const std::string        &file,
+                        sph::SceneSettings       &s)
+  {
     prm.enter_subsection("Melt");
     s.materials[0].density   = prm.get_double("Density");
     s.materials[0].viscosity = prm.get_double("Viscosity");
@@ -465,7 +480,18 @@ namespace sphcast
       throw InputError(file, "Melt/Density", "must be > 0", "(0, inf) kg/m^3");
     if (!(s.materials[0].viscosity >= 0.))
       throw InputError(file, "Melt/Viscosity", "must be >= 0", "[0, inf) Pa s");
+  }
 
+  /// Read `subsection Geometry` into @p s.
+  static void
+  parse_geometry_parameters(dealii::ParameterHandler &prm,
+                            const std::string        &file,
+                            sph::SceneSettings       &s)
+  {
+    const int         dim = s.dimension;
+    const std::string dir = file.find('/') == std::string::npos ?
+                              "" :
+                              file.substr(0, file.rfind('/') + 1);
     prm.enter_subsection("Geometry");
     s.particle_spacing = prm.get_double("Particle spacing");
     if (!(s.particle_spacing > 0.))
@@ -562,7 +588,15 @@ namespace sphcast
             "at least one of them");
       }
     prm.leave_subsection();
+  }
 
+  /// Read `subsection Flow` into @p s.
+  static void
+  parse_flow_parameters(dealii::ParameterHandler &prm,
+                        const std::string        &file,
+                        sph::SceneSettings       &s)
+  {
+    const int dim = s.dimension;
     prm.enter_subsection("Flow");
     s.flow_enabled      = prm.get_bool("Enabled");
     s.flow_end_time     = prm.get_double("End time");
@@ -615,7 +649,15 @@ namespace sphcast
                        "Flow/Sound speed",
                        "set while Flow/Enabled = false",
                        "0 when the flow is off");
+  }
 
+  /// Read `subsection Inflow` into @p s and check it against Flow/End time.
+  static void
+  parse_inflow_parameters(dealii::ParameterHandler &prm,
+                          const std::string        &file,
+                          sph::SceneSettings       &s)
+  {
+    const int dim = s.dimension;
     prm.enter_subsection("Inflow");
     const sph::TimeTable speed =
       parse_table(prm.get("Speed table"), file, "Inflow/Speed table");
@@ -672,7 +714,15 @@ namespace sphcast
                            "moves (its speed table must reach 0 before it)",
                            "0, or after the last entry of the speed tables");
       }
+  }
 
+  /// Read `subsection Outflow` and `Probes` into @p s.
+  static void
+  parse_outflow_and_probe_parameters(dealii::ParameterHandler &prm,
+                                     const std::string        &file,
+                                     sph::SceneSettings       &s)
+  {
+    const int dim = s.dimension;
     prm.enter_subsection("Outflow");
     s.outlets =
       parse_boxes(prm.get("Outlet boxes"), dim, file, "Outflow/Outlet boxes");
@@ -700,6 +750,18 @@ namespace sphcast
     if (!fill_region.empty())
       s.fill_region = fill_region[0];
     prm.leave_subsection();
+  }
+
+  sph::SceneSettings
+  parse_sph_parameters(dealii::ParameterHandler &prm, const std::string &file)
+  {
+    sph::SceneSettings s;
+    s.dimension = static_cast<int>(prm.get_integer("Dimension"));
+    parse_melt_parameters(prm, file, s);
+    parse_geometry_parameters(prm, file, s);
+    parse_flow_parameters(prm, file, s);
+    parse_inflow_parameters(prm, file, s);
+    parse_outflow_and_probe_parameters(prm, file, s);
     return s;
   }
 } // namespace sphcast
