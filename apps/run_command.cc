@@ -116,8 +116,10 @@ namespace sphcast
     /**
      * Tell @p estimator the phases of @p problem: a flow that ends at
      * Flow/End time leaves the melt at rest, stepping at the heat step
-     * within the cap of Time/Time step and the Flow section (no flow step
-     * then). The heat step is that of the melt as it is now.
+     * within the cap of Time/Time step and the Flow section, in coupling
+     * steps of K such steps (at most Coupling/Maximum coupling step) with
+     * a mould. The heat step is that of the melt as it is now; a cavity
+     * still empty leaves the cap alone.
      */
     template <int dim>
     void
@@ -134,8 +136,32 @@ namespace sphcast
       if (const auto &heat = problem.heat_module())
         dt = std::min(
           dt, heat->solver().time_step_limit(problem.simulation().particles()));
-      if (std::isfinite(dt))
-        estimator.set_later_step(dt);
+      if (!std::isfinite(dt))
+        return;
+      double outer_dt = 0.;
+      if (problem.coupling())
+        {
+          const auto &c = problem.coupling_settings();
+          outer_dt      = c.sph_steps_per_coupling_step * dt;
+          if (c.max_coupling_step > 0.)
+            outer_dt = std::min(outer_dt, c.max_coupling_step);
+        }
+      estimator.set_later_step(dt, outer_dt);
+    }
+
+    /// The wall time of this run's time loop spent in the work of whole
+    /// coupling steps (the mould's solve, the exchange) [s]; 0 without a
+    /// mould.
+    template <int dim>
+    double
+    coupling_step_wall(const CastingProblem<dim> &problem)
+    {
+      double wall = 0.;
+      if (problem.coupling())
+        for (const auto &[name, seconds] : SectionTimer::totals())
+          if (name == "fem_solve" || name == "coupling_exchange")
+            wall += seconds;
+      return wall;
     }
 
     template <int dim>
@@ -185,22 +211,29 @@ namespace sphcast
           checkpoints.restarted_from(restart_file);
           restart_state.clear();
         }
-      tell_phases(progress.estimator(), problem);
-      progress.start(sim.time(), sim.n_steps());
 
       // The profile covers the time loop: what no section of the SPH step,
       // the coupling, the FEM or the output claims (health checks, ledger
       // rows in memory, progress) is "run_other".
       SectionTimer::reset();
       SectionTimer::Scope loop_timer("run_other");
+      tell_phases(progress.estimator(), problem);
+      progress.start(sim.time(), sim.n_steps(), monitor.n_loop_steps(), 0.);
       while (sim.time() < run.end_time * (1. - 1e-12))
         {
           const unsigned long steps_before = sim.n_steps();
           problem.step();
-          progress.update(sim.time(), sim.n_steps());
+          progress.update(sim.time(),
+                          sim.n_steps(),
+                          monitor.n_loop_steps() + 1,
+                          coupling_step_wall(problem));
           if (!monitor.after_step(steps_before))
             break;
           checkpoints.after_step(run.end_time, progress.elapsed());
+          // The heat step of the melt at rest, as the cavity fills.
+          if (monitor.n_loop_steps() % 100 == 0 &&
+              sim.time() < problem.scene_settings().flow_end_time)
+            tell_phases(progress.estimator(), problem);
         }
       // The final checkpoint holds the state before the final output rows,
       // as one inside the loop does: a restart from it with a later End

@@ -20,9 +20,10 @@ namespace sphcast
   }
 
   void
-  ProgressEstimator::set_later_step(const double dt)
+  ProgressEstimator::set_later_step(const double dt, const double outer_dt)
   {
-    later_step = dt;
+    later_step     = dt;
+    later_outer_dt = outer_dt;
   }
 
   bool
@@ -34,56 +35,74 @@ namespace sphcast
   void
   ProgressEstimator::record(const double        wall,
                             const double        t,
-                            const unsigned long steps)
+                            const unsigned long steps,
+                            const unsigned long outer_steps,
+                            const double        outer_wall)
   {
-    last = {wall, t, steps};
-    if (!has_run_start)
+    last = {wall, t, steps, outer_steps, outer_wall};
+    const bool phase_begins =
+      !has_start || (!has_later_start && in_later_phase(t));
+    has_later_start = has_later_start || in_later_phase(t);
+    has_start       = true;
+    if (phase_begins)
       {
-        run_start     = last;
-        has_run_start = true;
+        phase_start = window = previous_window = last;
+        return;
       }
-    if (!has_later_start && in_later_phase(t))
+    // A new window once the current one spans a tenth of the phase: the
+    // measurement covers the last tenth to fifth.
+    if (last.wall - window.wall >= 0.1 * (last.wall - phase_start.wall))
       {
-        later_start     = last;
-        has_later_start = true;
+        previous_window = window;
+        window          = last;
       }
+  }
+
+  double
+  ProgressEstimator::later_phase_cost(const Mark &from) const
+  {
+    const double nan    = std::numeric_limits<double>::quiet_NaN();
+    const double length = end_time - std::max(phase_end, last.t);
+    const double wall   = last.wall - from.wall;
+    const double outer  = last.outer_wall - from.outer_wall;
+    const double n_steps =
+      static_cast<double>(last.steps) - static_cast<double>(from.steps);
+    const double n_outer = static_cast<double>(last.outer_steps) -
+                           static_cast<double>(from.outer_steps);
+    if (!(later_step > 0.) || !(n_steps > 0.) || !(wall > 0.))
+      return nan;
+    // Without outer steps in the later phase (or none measured yet) their
+    // work stays in the cost per step.
+    if (!(later_outer_dt > 0.) || !(n_outer > 0.))
+      return length / later_step * wall / n_steps;
+    return length / later_step * (wall - outer) / n_steps +
+           length / later_outer_dt * outer / n_outer;
   }
 
   double
   ProgressEstimator::remaining() const
   {
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    if (!has_run_start)
+    if (!has_start)
       return nan;
-    // The measurement of the current phase: from its first record (the
-    // later phase's, once it has begun).
-    const bool   later = in_later_phase(last.t);
-    const Mark  &from  = later && has_later_start ? later_start : run_start;
-    const double wall  = last.wall - from.wall;
-    const double sim   = last.t - from.t;
-    const double rate  = wall > 0. && sim > 0. ? sim / wall : nan;
-    if (later || !(phase_end > 0. && phase_end < end_time))
+    const Mark  &from = previous_window;
+    const double wall = last.wall - from.wall;
+    const double sim  = last.t - from.t;
+    const double rate = wall > 0. && sim > 0. ? sim / wall : nan;
+    if (in_later_phase(last.t) || !(phase_end > 0. && phase_end < end_time))
       {
-        // The last (or only) phase, at its own pace.
+        // The last (or only) phase, at its own pace; at its very start
+        // (no rate yet), from its steps.
         if (std::isfinite(rate))
           return std::max(0., end_time - last.t) / rate;
-        // The later phase has just begun: the step it uses at the cost per
-        // step measured before.
-        const double run_wall  = last.wall - run_start.wall;
-        const double run_steps = static_cast<double>(last.steps) -
-                                 static_cast<double>(run_start.steps);
-        if (later_step > 0. && run_steps > 0. && run_wall > 0.)
-          return (end_time - last.t) / later_step * run_wall / run_steps;
-        return nan;
+        return later_phase_cost(from);
       }
     if (!std::isfinite(rate))
       return nan;
-    const double flow = std::max(0., phase_end - last.t) / rate;
-    const double n_steps =
-      static_cast<double>(last.steps) - static_cast<double>(from.steps);
-    if (later_step > 0. && n_steps > 0.)
-      return flow + (end_time - phase_end) / later_step * wall / n_steps;
-    return flow + (end_time - phase_end) / rate;
+    const double flow  = std::max(0., phase_end - last.t) / rate;
+    const double later = later_phase_cost(from);
+    return flow +
+           (std::isfinite(later) ? later : (end_time - phase_end) / rate);
   }
 
 
@@ -110,10 +129,13 @@ namespace sphcast
   }
 
   void
-  Progress::start(const double t, const unsigned long steps)
+  Progress::start(const double        t,
+                  const unsigned long steps,
+                  const unsigned long outer_steps,
+                  const double        outer_wall)
   {
     start_steps = steps;
-    estimate.record(elapsed(), t, steps);
+    estimate.record(elapsed(), t, steps, outer_steps, outer_wall);
   }
 
   std::string
@@ -136,10 +158,13 @@ namespace sphcast
   }
 
   void
-  Progress::update(const double t, const unsigned long steps)
+  Progress::update(const double        t,
+                   const unsigned long steps,
+                   const unsigned long outer_steps,
+                   const double        outer_wall)
   {
     const double wall = elapsed();
-    estimate.record(wall, t, steps);
+    estimate.record(wall, t, steps, outer_steps, outer_wall);
     if (terminal)
       {
         if (wall - last_report < 0.2)
@@ -158,7 +183,6 @@ namespace sphcast
   void
   Progress::finish(const double t, const unsigned long steps)
   {
-    estimate.record(elapsed(), t, steps);
     if (terminal)
       out << '\r' << line(t, steps) << "\033[K\n" << std::flush;
     else

@@ -16,13 +16,17 @@ namespace sphcast
    * thermal phase and overestimates by orders of magnitude; this estimate
    * takes each phase at its own pace:
    *
-   * - the rest of the current phase at the rate (simulated per wall
-   *   second) measured since that phase began;
-   * - the later phase, while it has not begun, as its number of steps
-   *   (its length over the step it will use, set_later_step()) times the
-   *   wall time per step measured so far. Its steps cost less than the
-   *   flow phase's (no continuity and momentum), so this errs on the long
-   *   side, and gives way to the measured rate once the phase runs.
+   * - the rest of the current phase at its recent rate (simulated per wall
+   *   second, over the last tenth to fifth of the phase so far, so that a
+   *   filling cavity's growing cost per step is followed);
+   * - the later phase, while it has not begun, from the steps it will
+   *   take: its length over its step (set_later_step()) times the recent
+   *   wall time per step, plus, where steps are grouped into outer steps
+   *   with work of their own (a coupling step's mould solve), its length
+   *   over the outer step times the recent wall time per outer step. A
+   *   thermal step costs less than a flow step (no continuity and
+   *   momentum), so this errs on the long side; once the phase runs, its
+   *   own measured rate takes over.
    */
   class ProgressEstimator
   {
@@ -38,19 +42,28 @@ namespace sphcast
     void
     set_phase_end(double t);
 
-    /// The step the phase after set_phase_end() will use [s]; 0 (the
-    /// default) when unknown: the current phase's rate then carries on.
+    /**
+     * The steps of the phase after set_phase_end(): @p dt [s] each, grouped
+     * into outer steps of @p outer_dt [s] (0: no outer steps). @p dt = 0
+     * (the default) when unknown: the current phase's rate then carries
+     * on.
+     */
     void
-    set_later_step(double dt);
+    set_later_step(double dt, double outer_dt = 0.);
 
     /**
      * Record the state at wall time @p wall [s] (since any fixed origin,
-     * non-decreasing): simulated time @p t [s] after @p steps steps. The
-     * first record starts the measurement; so does the first one of the
-     * later phase.
+     * non-decreasing): simulated time @p t [s] after @p steps steps, of
+     * which @p outer_steps outer steps took @p outer_wall [s] of wall time
+     * in work of their own. The first record starts the measurement; so
+     * does the first one of the later phase.
      */
     void
-    record(double wall, double t, unsigned long steps);
+    record(double        wall,
+           double        t,
+           unsigned long steps,
+           unsigned long outer_steps = 0,
+           double        outer_wall  = 0.);
 
     /// The wall time still needed after the last record [s]; NaN while
     /// no rate has been measured.
@@ -61,22 +74,30 @@ namespace sphcast
     /// One record.
     struct Mark
     {
-      double        wall  = 0.;
-      double        t     = 0.;
-      unsigned long steps = 0;
+      double        wall        = 0.;
+      double        t           = 0.;
+      unsigned long steps       = 0;
+      unsigned long outer_steps = 0;
+      double        outer_wall  = 0.;
     };
 
     /// Whether @p t lies in the later phase.
     bool
     in_later_phase(double t) const;
 
+    /// The later phase's cost [s] from the costs measured since @p from.
+    double
+    later_phase_cost(const Mark &from) const;
+
     double end_time;
-    double phase_end  = 0.;
-    double later_step = 0.;
-    /// Records so far: none, the first of the run, the first of the later
-    /// phase.
-    bool has_run_start = false, has_later_start = false;
-    Mark run_start, later_start, last;
+    double phase_end      = 0.;
+    double later_step     = 0.;
+    double later_outer_dt = 0.;
+    /// Whether the run's first record, and the later phase's, were seen.
+    bool has_start = false, has_later_start = false;
+    /// The current phase's first record; the start of the recent window
+    /// and of the one before it (the measurement spans both); the last.
+    Mark phase_start, window, previous_window, last;
   };
 
   /**
@@ -102,13 +123,22 @@ namespace sphcast
     }
 
     /// Start the measurement at simulated time @p t [s] after @p steps
-    /// steps (the state the run starts from, e.g. after a restart).
+    /// steps (the state the run starts from, e.g. after a restart); the
+    /// outer steps as in update().
     void
-    start(double t, unsigned long steps);
+    start(double        t,
+          unsigned long steps,
+          unsigned long outer_steps = 0,
+          double        outer_wall  = 0.);
 
-    /// Report simulated time @p t [s] after @p steps steps.
+    /// Report simulated time @p t [s] after @p steps steps, of which
+    /// @p outer_steps outer steps took @p outer_wall [s] in work of their
+    /// own (ProgressEstimator::record()).
     void
-    update(double t, unsigned long steps);
+    update(double        t,
+           unsigned long steps,
+           unsigned long outer_steps = 0,
+           double        outer_wall  = 0.);
 
     /// Finish the live line.
     void
