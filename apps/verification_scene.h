@@ -35,6 +35,8 @@ namespace sphcast
     /// @p text and built as `sphcast run` builds it (CastingProblem).
     struct CoupledScene
     {
+      /// Read the case @p name from @p text and build it (the mould on
+      /// MPI_COMM_SELF).
       explicit CoupledScene(const std::string &name, const std::string &text)
       {
         declare_case_parameters(prm, CaseKind::run);
@@ -131,6 +133,7 @@ namespace sphcast
       std::string mould_boundaries;
       std::string material_boxes;
 
+      /// The prm text of the case @p name.
       std::string
       text(const std::string &name) const
       {
