@@ -53,11 +53,12 @@ namespace sphcast
                       Double(-273.15),
                       "Temperature of the melt at the start and of poured "
                       "particles [°C].");
-    prm.declare_entry("Melt material",
-                      "A356",
-                      Selection(material_selection()),
-                      "Melt properties from the library of DESIGN.md §4; "
-                      "the tables below override single properties.");
+    prm.declare_entry(
+      "Melt material",
+      "A356",
+      Selection(material_selection()),
+      "Melt properties from the library (docs/model.md, Materials); "
+      "the tables below override single properties.");
     prm.declare_entry("Conductivity table",
                       "",
                       Anything(),
