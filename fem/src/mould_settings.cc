@@ -528,9 +528,11 @@ namespace sphcast
                                    q + "Name",
                                    "boundary '" + n +
                                      "' already has a condition");
-                if (standalone && std::find(s.cavity_boundaries.begin(),
-                                            s.cavity_boundaries.end(),
-                                            n) != s.cavity_boundaries.end())
+                // Stand-alone, the cavity's condition is Mould/Cavity;
+                // coupled, the coupling's flux: either way not this one.
+                if (std::find(s.cavity_boundaries.begin(),
+                              s.cavity_boundaries.end(),
+                              n) != s.cavity_boundaries.end())
                   throw InputError(
                     file,
                     q + "Name",
@@ -828,6 +830,7 @@ namespace sphcast
                                     const bool         standalone)
     {
       input_file = file;
+      coupled    = !standalone;
       try
         {
           dim = prm.get_integer("Dimension");

@@ -187,8 +187,10 @@ namespace sphcast
       for (const auto &name : settings.cavity_boundaries)
         {
           // Without a cavity condition a mesh may lack the cavity (a mould
-          // studied on its own); with one, the cavity must be there.
-          if (cavity_condition < 0 && mesh_names.boundaries.count(name) == 0)
+          // studied on its own); with one, or coupled to the melt, the
+          // cavity must be there.
+          if (cavity_condition < 0 && !settings.coupled &&
+              mesh_names.boundaries.count(name) == 0)
             continue;
           for (const unsigned int id :
                ids_of(name,

@@ -119,6 +119,10 @@ namespace sphcast
       std::vector<MouldBoundary> boundaries;
       /// Names of the boundaries that touch the melt (coupling interface).
       std::vector<std::string> cavity_boundaries = {"cavity"};
+      /// Whether the mould is coupled to an SPH melt (`sphcast run`): then
+      /// every cavity boundary must be in the mesh and none may carry a
+      /// `Boundary N` condition, since the coupling sets its flux.
+      bool coupled = false;
       /// Stand-alone mode: the cavity condition (melt temperature history
       /// through the interfacial heat-transfer coefficient); type is
       /// melt_contact, or adiabatic when there is no cavity condition.
