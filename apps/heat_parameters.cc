@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/patterns.h>
 #include <sphcast/common/input_error.h>
+#include <sphcast/common/units.h>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -12,7 +13,7 @@ namespace sphcast
 {
   namespace
   {
-    constexpr double kelvin = 273.15;
+    constexpr double kelvin = zero_celsius_in_kelvin;
 
     std::string
     material_selection()
@@ -50,7 +51,7 @@ namespace sphcast
                       "conduction, Cleary & Monaghan 1999).");
     prm.declare_entry("Initial melt temperature",
                       "700",
-                      Double(-273.15),
+                      Double(-zero_celsius_in_kelvin),
                       "Temperature of the melt at the start and of poured "
                       "particles [°C].");
     prm.declare_entry(
@@ -94,7 +95,7 @@ namespace sphcast
                       "material).");
     prm.declare_entry("Temperature",
                       "200",
-                      Double(-273.15),
+                      Double(-zero_celsius_in_kelvin),
                       "Wall temperature (initial temperature of a "
                       "conducting wall) [°C].");
     prm.declare_entry("Heat transfer coefficient",
@@ -118,12 +119,12 @@ namespace sphcast
                       "solidus and liquidus (needs Heat/Enabled).");
     prm.declare_entry("Solidus temperature",
                       "557",
-                      Double(-273.15),
+                      Double(-zero_celsius_in_kelvin),
                       "Solidus T_s [°C]; equal to the liquidus for a pure "
                       "metal.");
     prm.declare_entry("Liquidus temperature",
                       "613",
-                      Double(-273.15),
+                      Double(-zero_celsius_in_kelvin),
                       "Liquidus T_l [°C].");
     prm.declare_entry("Latent heat",
                       "3.89e5",
@@ -138,7 +139,7 @@ namespace sphcast
                       "the solvent melting point, liquidus and solidus.");
     prm.declare_entry("Solvent melting temperature",
                       "660.3",
-                      Double(-273.15),
+                      Double(-zero_celsius_in_kelvin),
                       "Melting point of the pure solvent T_m [°C] (Al: "
                       "660.3); partition coefficient k = (T_m - T_l)/(T_m - "
                       "T_s).");

@@ -15,6 +15,7 @@
 #include <sphcast/common/atomic_file.h>
 #include <sphcast/common/input_error.h>
 #include <sphcast/common/progress.h>
+#include <sphcast/common/units.h>
 #include <sphcast/fem/mould_settings.h>
 #include <sphcast/fem/mould_solver.h>
 #include <sstream>
@@ -257,7 +258,7 @@ namespace sphcast
         {
           std::vector<double> row = {solver.time()};
           for (const double v : T)
-            row.push_back(v - 273.15);
+            row.push_back(kelvin_to_celsius(v));
           probes->add_row(row);
           ledger->add_row({solver.time(),
                            e - e0,
@@ -327,7 +328,7 @@ namespace sphcast
       double change = 0.;
       for (unsigned int i = 0; i < T.size(); ++i)
         {
-          c["probes_C"][names[i]] = T[i] - 273.15;
+          c["probes_C"][names[i]] = kelvin_to_celsius(T[i]);
           if (!previous_cycle.empty())
             change = std::max(change, std::abs(T[i] - previous_cycle[i]));
         }
@@ -343,7 +344,7 @@ namespace sphcast
                                      previous_cycle.empty() ? std::nan("") :
                                                               change};
           for (const double v : T)
-            row.push_back(v - 273.15);
+            row.push_back(kelvin_to_celsius(v));
           cycles_csv->add_row(row);
           std::ostringstream s;
           s << "cycle " << cycle << " ends at " << solver.time() << " s";
@@ -460,7 +461,7 @@ namespace sphcast
       s["physics"]              = physics_of(settings);
       nlohmann::json probe_json = nlohmann::json::object();
       for (unsigned int i = 0; i < T.size(); ++i)
-        probe_json[names[i]] = T[i] - 273.15;
+        probe_json[names[i]] = kelvin_to_celsius(T[i]);
       s["final_probe_temperatures_C"] = probe_json;
       if (cycling)
         {

@@ -4,6 +4,7 @@
 #include <deal.II/base/data_out_base.h>
 #include <filesystem>
 #include <sphcast/common/atomic_file.h>
+#include <sphcast/common/units.h>
 
 namespace sphcast
 {
@@ -53,7 +54,7 @@ namespace sphcast
         patch.data(c++, 0) = p.density[i];
         patch.data(c++, 0) = static_cast<double>(p.kind[i]);
         if (heat)
-          patch.data(c++, 0) = p.temperature[i] - 273.15;
+          patch.data(c++, 0) = kelvin_to_celsius(p.temperature[i]);
         if (solid)
           patch.data(c++, 0) = p.solid_fraction[i];
         for (const auto &f : extra)

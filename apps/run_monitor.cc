@@ -12,6 +12,7 @@
 #include <sphcast/common/atomic_file.h>
 #include <sphcast/common/progress.h>
 #include <sphcast/common/section_timer.h>
+#include <sphcast/common/units.h>
 #include <sstream>
 
 namespace sphcast
@@ -355,8 +356,8 @@ namespace sphcast
         peak_probe.resize(T.size(), -std::numeric_limits<double>::infinity());
         for (std::size_t k = 0; k < T.size(); ++k)
           {
-            row.push_back(T[k] - 273.15);
-            peak_probe[k] = std::max(peak_probe[k], T[k] - 273.15);
+            row.push_back(kelvin_to_celsius(T[k]));
+            peak_probe[k] = std::max(peak_probe[k], kelvin_to_celsius(T[k]));
           }
         probe_csv->add_row(row);
       }
@@ -366,9 +367,9 @@ namespace sphcast
     // for the maximum over the field (to within the FE interpolation).
     if (mould)
       for (const double T : mould->interface_temperatures())
-        if (T - 273.15 > peak_wall)
+        if (kelvin_to_celsius(T) > peak_wall)
           {
-            peak_wall      = T - 273.15;
+            peak_wall      = kelvin_to_celsius(T);
             peak_wall_time = sim.time();
           }
   }

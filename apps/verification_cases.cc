@@ -13,6 +13,7 @@
 #include <iomanip>
 #include <limits>
 #include <memory>
+#include <sphcast/common/units.h>
 #include <sphcast/coupling/melt_mould_coupling.h>
 #include <sphcast/fem/mould_settings.h>
 #include <sphcast/fem/mould_solver.h>
@@ -180,7 +181,7 @@ namespace sphcast
             }
         }
       const double t_end = scene.coupler->time();
-      const double Ts    = scene.mould_surface_temperature() - 273.15;
+      const double Ts    = kelvin_to_celsius(scene.mould_surface_temperature());
       if (cost)
         {
           cost->n_particles = scene.simulation->particles().n_particles();
@@ -276,7 +277,8 @@ namespace sphcast
       while (scene.coupler->time() < end_time)
         {
           scene.coupler->step();
-          history.push_back(scene.mould_surface_temperature() - 273.15);
+          history.push_back(
+            kelvin_to_celsius(scene.mould_surface_temperature()));
         }
       const double Ti = history.back();
       // Steadiness: the change over the last tenth of the run.

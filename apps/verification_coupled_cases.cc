@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <sphcast/common/units.h>
 #include <sphcast/coupling/melt_mould_coupling.h>
 #include <sstream>
 
@@ -132,7 +133,7 @@ namespace sphcast
             }
           else if (heat[q] > 0.)
             {
-              wet_rise += heat[q] * (T[q] - 273.15 - T_mould);
+              wet_rise += heat[q] * (kelvin_to_celsius(T[q]) - T_mould);
               wet_weight += heat[q];
             }
         // Far: 5 mm (about 7 sqrt(alpha t) of H13 at 0.06 s) from every
@@ -150,7 +151,8 @@ namespace sphcast
               {
                 ++n_far;
                 far_change =
-                  std::max(far_change, std::abs(T[q] - 273.15 - T_mould));
+                  std::max(far_change,
+                           std::abs(kelvin_to_celsius(T[q]) - T_mould));
               }
           }
         return {dry_heat,
@@ -373,8 +375,8 @@ namespace sphcast
         r.steps            = Tc.size() - 1;
         r.osc_copper       = oscillation(Tc);
         r.osc_sand         = oscillation(Ts);
-        r.T_copper         = Tc.back() - 273.15;
-        r.T_sand           = Ts.back() - 273.15;
+        r.T_copper         = kelvin_to_celsius(Tc.back());
+        r.T_sand           = kelvin_to_celsius(Ts.back());
         r.ledger           = scene.coupler->ledger().max_step_relative_error();
         r.unconverged      = scene.coupler->n_unconverged_steps();
         r.mean_iterations  = static_cast<double>(iterations) / r.steps;

@@ -1,6 +1,7 @@
 // The SPH heat and solidification scenes of the tests and of `sphcast
 // bench`, moved here from tests/sph so that both run one definition.
 #include <cmath>
+#include <sphcast/common/units.h>
 #include <sphcast/sph/heat_reference_scenes.h>
 #include <vector>
 
@@ -67,7 +68,7 @@ namespace sphcast
       {
         constexpr double pure_density = 2500., pure_specific_heat = 1000.,
                          pure_melting_point = 933.47;
-        constexpr double celsius            = 273.15;
+        constexpr double celsius            = zero_celsius_in_kelvin;
 
         template <int dim>
         bool

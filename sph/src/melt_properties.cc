@@ -1,3 +1,4 @@
+#include <sphcast/common/units.h>
 #include <sphcast/sph/melt_properties.h>
 #include <stdexcept>
 
@@ -7,7 +8,7 @@ namespace sphcast
   {
     namespace
     {
-      constexpr double kelvin = 273.15;
+      constexpr double kelvin = zero_celsius_in_kelvin;
     }
 
 

@@ -1,6 +1,7 @@
 #ifndef sphcast_sph_heat_settings_h
 #define sphcast_sph_heat_settings_h
 
+#include <sphcast/common/units.h>
 #include <sphcast/sph/melt_properties.h>
 
 namespace sphcast
@@ -60,9 +61,9 @@ namespace sphcast
       /// Track solid fraction and release latent heat.
       bool enabled = false;
       /// Solidus T_s [K]; equal to the liquidus for a pure metal.
-      double solidus_temperature = 557. + 273.15;
+      double solidus_temperature = celsius_to_kelvin(557.);
       /// Liquidus T_l [K].
-      double liquidus_temperature = 613. + 273.15;
+      double liquidus_temperature = celsius_to_kelvin(613.);
       /// Latent heat of fusion L [J/kg].
       double latent_heat = 3.89e5;
       /// Lever rule or Scheil.
@@ -72,7 +73,7 @@ namespace sphcast
        * the liquidus and solidus it fixes the linear phase diagram, whose
        * partition coefficient is `k = (T_m - T_l)/(T_m - T_s)`.
        */
-      double solvent_melting_temperature = 660.3 + 273.15;
+      double solvent_melting_temperature = celsius_to_kelvin(660.3);
       /// Solid fraction at which a fluid particle becomes frozen [-].
       double coherency_fraction = 0.6;
       /// Whether particles freeze (stop moving) at the coherency fraction.
@@ -106,7 +107,7 @@ namespace sphcast
       /// Fixed temperature, adiabatic, heat-transfer coefficient, conducting.
       ThermalWallType type = ThermalWallType::fixed_temperature;
       /// Wall temperature [K] (initial temperature of a conducting wall).
-      double temperature = 200. + 273.15;
+      double temperature = celsius_to_kelvin(200.);
       /// Interfacial heat-transfer coefficient h [W/(m^2 K)].
       double heat_transfer_coefficient = 5000.;
       /// Material of a conducting wall.
@@ -119,7 +120,7 @@ namespace sphcast
       /// Solve the enthalpy equation at all.
       bool enabled = false;
       /// Initial melt temperature [K].
-      double initial_temperature = 700. + 273.15;
+      double initial_temperature = celsius_to_kelvin(700.);
       /// The melt's properties.
       MeltProperties melt = MeltProperties::from_library("A356");
       /// Thermal walls.

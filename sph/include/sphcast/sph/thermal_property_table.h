@@ -1,6 +1,7 @@
 #ifndef sphcast_sph_thermal_property_table_h
 #define sphcast_sph_thermal_property_table_h
 
+#include <sphcast/common/units.h>
 #include <vector>
 
 namespace sphcast
@@ -25,7 +26,7 @@ namespace sphcast
     {
     public:
       /// Reference temperature of integral(): 0 °C [K].
-      static constexpr double reference_temperature = 273.15;
+      static constexpr double reference_temperature = zero_celsius_in_kelvin;
 
       /// An empty table; valid() is false.
       ThermalPropertyTable() = default;
