@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <deal.II/base/parameter_handler.h>
 #include <sphcast/common/input_error.h>
+#include <sphcast/common/list_parsing.h>
 #include <sstream>
 #include <vector>
 
@@ -16,26 +17,13 @@ namespace sphcast
     using dealii::Patterns::Integer;
     using dealii::Patterns::Selection;
 
-    std::string
-    trim(const std::string &s)
-    {
-      const auto b = s.find_first_not_of(" \t");
-      if (b == std::string::npos)
-        return "";
-      const auto e = s.find_last_not_of(" \t");
-      return s.substr(b, e - b + 1);
-    }
+    using list_parsing::trim;
 
+    /// Trimmed, non-blank items of @p s between @p sep.
     std::vector<std::string>
     split(const std::string &s, const char sep)
     {
-      std::vector<std::string> out;
-      std::stringstream        in(s);
-      std::string              item;
-      while (std::getline(in, item, sep))
-        if (!trim(item).empty())
-          out.push_back(trim(item));
-      return out;
+      return list_parsing::split_items(s, sep);
     }
 
     /// Parse `x,y[,z]` with exactly dim numbers.

@@ -3,6 +3,7 @@
 #include <sphcast/common/list_parsing.h>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace sphcast
 {
@@ -31,6 +32,18 @@ namespace sphcast
       if (!text.empty() && text.back() == delimiter)
         parts.emplace_back();
       return parts;
+    }
+
+
+
+    std::vector<std::string>
+    split_items(const std::string &text, const char delimiter)
+    {
+      std::vector<std::string> items;
+      for (auto &part : split(text, delimiter))
+        if (!part.empty())
+          items.push_back(std::move(part));
+      return items;
     }
 
 

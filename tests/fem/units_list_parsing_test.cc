@@ -124,3 +124,11 @@ TEST(ListParsing, PiecewiseLinearReadsTablesInCelsius)
   EXPECT_EQ(message_of([] { PiecewiseLinear::parse("0: 1, x"); }),
             "table entry 'x' is not 'x: value'");
 }
+
+TEST(ListParsing, SplitItemsDropsBlankItems)
+{
+  using sphcast::list_parsing::split_items;
+  EXPECT_EQ(split_items(" a ; ;b;", ';'), (std::vector<std::string>{"a", "b"}));
+  EXPECT_TRUE(split_items("  ", ';').empty());
+  EXPECT_EQ(split_items("x", ','), (std::vector<std::string>{"x"}));
+}

@@ -29,6 +29,11 @@ namespace sphcast
     std::vector<std::string>
     split(const std::string &text, const char delimiter);
 
+    /// The items of @p text between @p delimiter, trimmed, blank ones
+    /// dropped: for lists where `a;;b` and a trailing `;` mean nothing.
+    std::vector<std::string>
+    split_items(const std::string &text, const char delimiter);
+
     /**
      * The number in @p token (blanks around it allowed). The whole token
      * must be one finite number, otherwise std::invalid_argument
