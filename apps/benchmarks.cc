@@ -11,8 +11,8 @@
 #include <fstream>
 #include <mpi.h>
 #include <sphcast/common/progress.h>
-#include <sphcast/fem/mould_benchmark.h>
-#include <sphcast/sph/benchmark.h>
+#include <sphcast/verification/mould_benchmark.h>
+#include <sphcast/verification/sph_benchmark.h>
 #include <sstream>
 #include <sys/wait.h>
 #include <vector>

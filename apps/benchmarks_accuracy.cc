@@ -1,16 +1,16 @@
 // Speed against error for every verification case, and the hard-case
 // stability suite. Every scene is the one the tests assert
-// (sph/flow_reference_scenes.h, sph/heat_reference_scenes.h,
-// fem/mould_reference_cases.h, apps/verification_cases.h): the bench only
-// sweeps its resolution and times it.
+// (verification/flow_reference_scenes.h, verification/heat_reference_scenes.h,
+// verification/mould_reference_cases.h, apps/verification_cases.h): the bench
+// only sweeps its resolution and times it.
 #include "benchmarks.h"
 #include "verification_cases.h"
 
 #include <cmath>
 #include <mpi.h>
-#include <sphcast/fem/mould_reference_cases.h>
-#include <sphcast/sph/flow_reference_scenes.h>
-#include <sphcast/sph/heat_reference_scenes.h>
+#include <sphcast/verification/flow_reference_scenes.h>
+#include <sphcast/verification/heat_reference_scenes.h>
+#include <sphcast/verification/mould_reference_cases.h>
 #include <stdexcept>
 
 namespace sphcast

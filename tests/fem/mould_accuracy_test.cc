@@ -5,8 +5,8 @@
 
 #include <cmath>
 #include <gtest/gtest.h>
-#include <sphcast/fem/mould_reference_cases.h>
 #include <sphcast/fem/mould_solver.h>
+#include <sphcast/verification/mould_reference_cases.h>
 
 using namespace sphcast::fem;
 using namespace sphcast::fem::testing;
@@ -32,7 +32,7 @@ namespace
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
   }
 
-  /// Steady manufactured solution (fem/mould_reference_cases.h, shared
+  /// Steady manufactured solution (verification/mould_reference_cases.h, shared
   /// with `sphcast bench`): L2 error.
   double
   manufactured_error(const unsigned int degree, const unsigned int n)

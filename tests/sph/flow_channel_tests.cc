@@ -1,12 +1,12 @@
 // Poiseuille and Couette start-up (Morris, Fox & Zhu 1997) against the
 // series solutions of docs/model.md (Verification references), periodic
-// along the flow. The scenes live in sph/flow_reference_scenes.h (shared
-// with `sphcast bench`).
+// along the flow. The scenes live in verification/flow_reference_scenes.h
+// (shared with `sphcast bench`).
 #include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
-#include <sphcast/sph/flow_reference_scenes.h>
 #include <sphcast/sph/simulation.h>
+#include <sphcast/verification/flow_reference_scenes.h>
 
 using namespace sphcast::sph;
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <sphcast/common/input_error.h>
-#include <sphcast/sph/flow_reference_scenes.h>
 #include <sphcast/sph/simulation.h>
+#include <sphcast/verification/flow_reference_scenes.h>
 #include <tuple>
 #include <utility>
 

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <memory>
-#include <sphcast/sph/flow_reference_scenes.h>
 #include <sphcast/sph/heat_physics_module.h>
 #include <sphcast/sph/simulation.h>
+#include <sphcast/verification/flow_reference_scenes.h>
 
 using namespace sphcast::sph;
 

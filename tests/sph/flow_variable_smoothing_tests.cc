@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <random>
-#include <sphcast/sph/flow_reference_scenes.h>
 #include <sphcast/sph/simulation.h>
+#include <sphcast/verification/flow_reference_scenes.h>
 #include <utility>
 #include <vector>
 

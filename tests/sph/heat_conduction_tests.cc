@@ -17,7 +17,7 @@ using namespace sphcast::sph;
 using namespace sphcast::sph::heat_test;
 
 // constant_material, slab_settings and slab_error are in
-// sph/heat_reference_scenes.h (shared with `sphcast bench`).
+// verification/heat_reference_scenes.h (shared with `sphcast bench`).
 
 
 

@@ -16,7 +16,10 @@ namespace
 {
   template <int dim, class Kernel>
   void
-  check_linear(const Kernel &W, const double dp, const int n_side, const double jitter)
+  check_linear(const Kernel &W,
+               const double  dp,
+               const int     n_side,
+               const double  jitter)
   {
     std::mt19937_64                        rng(20240601 + dim);
     std::uniform_real_distribution<double> u(-1., 1.);
@@ -64,20 +67,25 @@ namespace
           continue;
         KernelCorrectionBonet1999<dim> c;
         cells.for_each_neighbour(
-          i, x, W.support_radius(), [&](std::size_t j, const Vec<dim> &r, double rn) {
+          i,
+          x,
+          W.support_radius(),
+          [&](std::size_t j, const Vec<dim> &r, double rn) {
             c.add(r, W.gradient_factor(rn), V[j], f[j] - f[i]);
           });
         err_plain_surface =
-          std::max(err_plain_surface, norm(c.uncorrected_gradient() - a) / norm(a));
+          std::max(err_plain_surface,
+                   norm(c.uncorrected_gradient() - a) / norm(a));
       }
-    std::printf("  %dD, %d^%d particles, jitter %.2f dp: corrected max rel. error "
-                "%.2e, uncorrected at the surface %.2f\n",
-                dim,
-                n_side,
-                dim,
-                jitter,
-                err,
-                err_plain_surface);
+    std::printf(
+      "  %dD, %d^%d particles, jitter %.2f dp: corrected max rel. error "
+      "%.2e, uncorrected at the surface %.2f\n",
+      dim,
+      n_side,
+      dim,
+      jitter,
+      err,
+      err_plain_surface);
     EXPECT_LT(err, 1e-10);
     EXPECT_GT(err_plain_surface, 0.1);
   }
@@ -103,9 +111,9 @@ TEST(KernelCorrectionBonet1999, LinearFieldExact3D)
 // uncorrected sum instead of dividing by zero, and says so.
 TEST(KernelCorrectionBonet1999, SingularMomentFallsBack)
 {
-  const CubicSplineKernel<2>     W(1.3e-3);
-  KernelCorrectionBonet1999<2>   c;
-  const Vec<2>                   r{{-1e-3, 0.}};
+  const CubicSplineKernel<2>   W(1.3e-3);
+  KernelCorrectionBonet1999<2> c;
+  const Vec<2>                 r{{-1e-3, 0.}};
   c.add(r, W.gradient_factor(1e-3), 1e-6, 1.);
   EXPECT_FALSE(c.invertible());
   const Vec<2> g = c.gradient();

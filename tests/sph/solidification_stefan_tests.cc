@@ -15,7 +15,7 @@ namespace
   constexpr double rho = 2500., c = 1000., T_m = 933.47;
 
   // pure_metal, stefan_settings, solid_thickness and stefan_error are in
-  // sph/heat_reference_scenes.h (shared with `sphcast bench`).
+  // verification/heat_reference_scenes.h (shared with `sphcast bench`).
 } // namespace
 
 

@@ -1,8 +1,8 @@
 // The FEM reference cases of the tests and of `sphcast bench`.
 #include <cmath>
-#include <sphcast/fem/mould_reference_cases.h>
 #include <sphcast/fem/mould_settings.h>
 #include <sphcast/fem/mould_solver.h>
+#include <sphcast/verification/mould_reference_cases.h>
 
 namespace sphcast
 {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <sphcast/common/input_error.h>
-#include <sphcast/sph/flow_reference_scenes.h>
+#include <sphcast/verification/flow_reference_scenes.h>
 #include <sstream>
 #include <utility>
 

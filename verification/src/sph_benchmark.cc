@@ -1,7 +1,7 @@
 #include <chrono>
 #include <cmath>
-#include <sphcast/sph/benchmark.h>
 #include <sphcast/sph/simulation.h>
+#include <sphcast/verification/sph_benchmark.h>
 #include <stdexcept>
 
 namespace sphcast

@@ -2,7 +2,7 @@
 // bench`, moved here from tests/sph so that both run one definition.
 #include <cmath>
 #include <sphcast/common/units.h>
-#include <sphcast/sph/heat_reference_scenes.h>
+#include <sphcast/verification/heat_reference_scenes.h>
 #include <vector>
 
 namespace sphcast

@@ -2,7 +2,7 @@
 // solidification checks, shared by the tests (tests/sph/heat_*.cc,
 // solidification_*.cc) and `sphcast bench` (apps/benchmarks.cc): one
 // definition of every scene. Implementations in
-// sph/src/heat_reference_scenes.cc.
+// verification/src/heat_reference_scenes.cc.
 #ifndef sphcast_sph_heat_reference_scenes_h
 #define sphcast_sph_heat_reference_scenes_h
 

@@ -1,7 +1,7 @@
 // Time per step of the mould solver against mesh size, for `sphcast bench`.
 #include <chrono>
-#include <sphcast/fem/mould_benchmark.h>
 #include <sphcast/fem/mould_solver.h>
+#include <sphcast/verification/mould_benchmark.h>
 
 namespace sphcast
 {
