@@ -93,13 +93,19 @@ def table(rows, cols):
     return out
 
 
+def command_text(command):
+    """The benchmark command as the docs show it: an absolute output folder
+    (a machine's own path) is written as BENCH_DIR."""
+    return re.sub(r"(--output[ =])/\S+", r"\1BENCH_DIR", command)
+
+
 def provenance(meta):
     m = meta.get("machine", {})
     mem = m.get("memory_bytes")
     mem = f", {mem / 2**30:.0f} GiB" if mem else ""
     load = meta.get("load_average_start"), meta.get("load_average_end")
     loads = "/".join(f"{x:.1f}" for x in load if isinstance(x, (int, float)) and x >= 0)
-    return (f"Command: `{meta.get('command', '?')}` ({meta.get('date', '?')}). "
+    return (f"Command: `{command_text(meta.get('command', '?'))}` ({meta.get('date', '?')}). "
             f"Machine: {m.get('cpu', '?')}, {m.get('cores', '?')} cores{mem}"
             + (f", load average {loads} (start/end)" if loads else "") + ".\n")
 
