@@ -30,7 +30,9 @@ endif()
 
 include(cmake/SphcastDependencies.cmake)
 
-option(SPHCAST_NATIVE "Optimise the SPH kernels for this machine's CPU" ON)
+# Off by default: a binary built with -march=native may not run on the
+# machine next door (AVX-512 on the build host, none on the cluster node).
+option(SPHCAST_NATIVE "Optimise the SPH kernels for this machine's CPU (-march=native)" OFF)
 
 enable_testing()
 
@@ -40,3 +42,5 @@ add_subdirectory(fem)
 add_subdirectory(coupling)
 add_subdirectory(apps)
 add_subdirectory(tests)
+
+include(cmake/SphcastInstall.cmake)

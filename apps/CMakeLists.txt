@@ -9,7 +9,8 @@ file(GLOB SPHCAST_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
 list(REMOVE_ITEM SPHCAST_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(sphcast_app STATIC ${SPHCAST_APP_SOURCES})
 target_include_directories(sphcast_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sphcast_app PUBLIC sphcast_coupling sphcast_fem sphcast_sph sphcast_common)
+target_link_libraries(sphcast_app PUBLIC sphcast_coupling sphcast_fem sphcast_sph sphcast_common
+                                  PRIVATE HDF5::HDF5)
 target_compile_definitions(sphcast_app PRIVATE SPHCAST_VERSION="${PROJECT_VERSION}")
 sphcast_dealii_target(sphcast_app)
 target_precompile_headers(sphcast_app PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/app_pch.h)

@@ -320,9 +320,11 @@ namespace sphcast
                       Double(0., 1.),
                       "delta-SPH coefficient [-].");
     prm.declare_entry("Gravity",
-                      "0,-9.81",
+                      "",
                       Anything(),
-                      "Gravity vector [m/s^2] (2D: x,y; 3D: x,y,z).");
+                      "Gravity vector [m/s^2] (2D: x,y; 3D: x,y,z); empty: "
+                      "9.81 m/s^2 down the last axis (0,-9.81 in 2D, "
+                      "0,0,-9.81 in 3D).");
     prm.declare_entry(
       "Sound speed",
       "0",
@@ -626,12 +628,19 @@ namespace sphcast
                                           sph::DensityDiffusion::molteni2009 :
                                           sph::DensityDiffusion::fourtakas2019;
     s.delta              = prm.get_double("Delta");
-    s.gravity      = parse_point(prm.get("Gravity"), dim, file, "Flow/Gravity");
-    s.sound_speed  = prm.get_double("Sound speed");
-    s.tait_gamma   = prm.get_double("Tait gamma");
-    s.cfl_acoustic = prm.get_double("CFL acoustic");
-    s.cfl_force    = prm.get_double("CFL force");
-    s.cfl_viscous  = prm.get_double("CFL viscous");
+    // The default follows the dimension: "up" is the last axis.
+    if (trim(prm.get("Gravity")).empty())
+      {
+        s.gravity          = {0., 0., 0.};
+        s.gravity[dim - 1] = -9.81;
+      }
+    else
+      s.gravity = parse_point(prm.get("Gravity"), dim, file, "Flow/Gravity");
+    s.sound_speed      = prm.get_double("Sound speed");
+    s.tait_gamma       = prm.get_double("Tait gamma");
+    s.cfl_acoustic     = prm.get_double("CFL acoustic");
+    s.cfl_force        = prm.get_double("CFL force");
+    s.cfl_viscous      = prm.get_double("CFL viscous");
     s.max_time_step    = prm.get_double("Maximum time step");
     s.shepard_interval = prm.get_integer("Shepard interval");
     s.interior_summation_interval =

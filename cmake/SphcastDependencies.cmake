@@ -26,9 +26,23 @@ endforeach()
 
 find_program(SPHCAST_MPIEXEC NAMES mpirun mpiexec)
 
+# Checkpoints are HDF5 files written with the C API. deal.II links the MPI
+# build of HDF5; find the same one by name rather than through deal.II's
+# include path, so that the dependency is visible and checked.
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 QUIET COMPONENTS C)
+if(NOT HDF5_FOUND)
+  message(FATAL_ERROR "sphcast needs HDF5 (Debian: apt-get install libhdf5-openmpi-dev, which libdeal.ii-dev brings).")
+endif()
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "sphcast needs the MPI build of HDF5 that deal.II uses (found a serial one: ${HDF5_INCLUDE_DIRS}).")
+endif()
+
 # Flags for the deal.II-free SPH code: it is the hot loop of every run.
+# Optimisation only for the optimised builds: a Debug build stays debuggable.
 function(sphcast_sph_flags target)
-  target_compile_options(${target} PRIVATE -O3 -Wall -Wextra)
+  target_compile_options(${target} PRIVATE -Wall -Wextra
+    $<$<CONFIG:Release>:-O3> $<$<CONFIG:RelWithDebInfo>:-O2>)
   if(SPHCAST_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()

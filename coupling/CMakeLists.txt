@@ -7,6 +7,7 @@ if(NOT SPHCAST_COUPLING_SOURCES)
   return()
 endif()
 add_library(sphcast_coupling STATIC ${SPHCAST_COUPLING_SOURCES})
-target_include_directories(sphcast_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(sphcast_coupling PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(sphcast_coupling PUBLIC sphcast_sph sphcast_fem)
 sphcast_sph_flags(sphcast_coupling)

@@ -8,8 +8,9 @@ if(NOT SPHCAST_FEM_SOURCES)
   return()
 endif()
 add_library(sphcast_fem STATIC ${SPHCAST_FEM_SOURCES})
-target_include_directories(sphcast_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(sphcast_fem
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 sphcast_dealii_target(sphcast_fem)
 target_link_libraries(sphcast_fem PUBLIC sphcast_common MPI::MPI_CXX)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/fem_pch.h)

@@ -54,3 +54,10 @@ sphcast_add_gtest(sphcast_app_tests app DEALII LIBS sphcast_app)
 if(TARGET sphcast_app_tests)
   add_dependencies(sphcast_app_tests sphcast)
 endif()
+
+# `cmake --install` and a project that uses the installed package.
+add_test(NAME Install.FindPackageConsumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/install_check)
+set_tests_properties(Install.FindPackageConsumer PROPERTIES LABELS regression)

@@ -1,9 +1,11 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sphcast/common/input_error.h>
 #include <sphcast/sph/scene_geometry.h>
 #include <sphcast/sph/surface_mesh.h>
+#include <string>
 
 namespace sphcast
 {
@@ -11,6 +13,15 @@ namespace sphcast
   {
     namespace
     {
+      /// A coordinate for a message: 6 significant digits, no trailing zeros.
+      std::string
+      format_number(const double x)
+      {
+        char buffer[32];
+        std::snprintf(buffer, sizeof(buffer), "%.6g", x);
+        return buffer;
+      }
+
       template <int dim>
       double
       cylinder_distance(const Vec<dim> &x, const Cylinder &c)
@@ -124,6 +135,84 @@ namespace sphcast
                          "at least one fluid box or a domain");
       if (!have_origin)
         origin_ = lower_;
+      check_fluid_blocks(file);
+    }
+
+    template <int dim>
+    bool
+    SceneGeometry<dim>::in_a_container(const Vec<dim> &x) const
+    {
+      for (const auto &c : settings_.containers)
+        {
+          Vec<dim> hi = to_vec<dim>(c.box.upper);
+          if (c.open_top)
+            hi[dim - 1] = std::numeric_limits<double>::max() / 4;
+          if (box_distance<dim>(x, to_vec<dim>(c.box.lower), hi) < 0.)
+            return true;
+        }
+      for (unsigned int s = 0; s < surfaces_.size(); ++s)
+        if (settings_.surfaces[s].fluid_inside && surfaces_[s]->inside(x))
+          return true;
+      return false;
+    }
+
+    template <int dim>
+    void
+    SceneGeometry<dim>::check_fluid_blocks(const std::string &file) const
+    {
+      // Only scenes whose fluid space is enclosed (tanks or cavities): a
+      // fluid box in a scene of planes or a periodic domain has nothing to
+      // reach out of. The melt the lattice would put outside every container
+      // would be dropped (or fall away) in silence.
+      bool enclosed = !settings_.containers.empty();
+      for (const auto &sf : settings_.surfaces)
+        enclosed = enclosed || sf.fluid_inside;
+      if (!enclosed)
+        return;
+      // A grid of 9 points a side over the box, its corners half a spacing
+      // inside (the outermost lattice sites): every one must lie in a
+      // container or cavity.
+      const double  dp     = settings_.particle_spacing;
+      constexpr int n      = 9;
+      const auto   &blocks = settings_.fluid_blocks;
+      for (std::size_t b = 0; b < blocks.size(); ++b)
+        {
+          Vec<dim> lo = to_vec<dim>(blocks[b].box.lower),
+                   hi = to_vec<dim>(blocks[b].box.upper);
+          for (int d = 0; d < dim; ++d)
+            {
+              const double inset = std::min(0.5 * dp, 0.5 * (hi[d] - lo[d]));
+              lo[d] += inset;
+              hi[d] -= inset;
+            }
+          const int n_points = dim == 2 ? n * n : n * n * n;
+          for (int k = 0; k < n_points; ++k)
+            {
+              Vec<dim> x;
+              int      rest = k;
+              for (int d = 0; d < dim; ++d, rest /= n)
+                x[d] = lo[d] + (hi[d] - lo[d]) * (rest % n) / (n - 1.);
+              if (in_a_container(x))
+                continue;
+              std::string where, box;
+              for (int d = 0; d < dim; ++d)
+                {
+                  where += (d ? "," : "") + format_number(x[d]);
+                  box += (d ? "," : "") + format_number(blocks[b].box.lower[d]);
+                }
+              box += " : ";
+              for (int d = 0; d < dim; ++d)
+                box += (d ? "," : "") + format_number(blocks[b].box.upper[d]);
+              throw InputError(file,
+                               "Geometry/Fluid boxes",
+                               "fluid box " + std::to_string(b + 1) + " (" +
+                                 box +
+                                 ") reaches outside every container "
+                                 "and cavity, at (" +
+                                 where + ")",
+                               "fluid boxes inside a container box or cavity");
+            }
+        }
     }
 
     template <int dim>

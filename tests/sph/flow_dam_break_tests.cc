@@ -27,8 +27,7 @@ TEST(FlowDamBreak, MartinMoyce2D)
   const auto f = reference::martin_moyce_dam_break(
     20,
     std::string(SPHCAST_DATA_DIR) + "/martin_moyce_1952.csv",
-    std::string(SPHCAST_DATA_DIR) +
-      "/martin_moyce_1952_residual_height.csv",
+    std::string(SPHCAST_DATA_DIR) + "/martin_moyce_1952_residual_height.csv",
     3.0);
   ASSERT_EQ(f.max_leaked, 0u);
   ASSERT_GE(f.front.size(), 5u);

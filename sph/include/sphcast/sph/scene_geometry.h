@@ -34,7 +34,8 @@ namespace sphcast
       /**
        * @param settings the scene (geometry read from it; surfaces loaded)
        * @param file     input file name for InputError messages
-       * @throws sphcast::InputError on a bad surface file or empty box
+       * @throws sphcast::InputError on a bad surface file, an empty box or a
+       *         fluid box that reaches outside every container and cavity
        */
       SceneGeometry(const SceneSettings &settings, const std::string &file);
       ~SceneGeometry();
@@ -70,6 +71,15 @@ namespace sphcast
       }
 
     private:
+      /// Whether @p x lies inside a container box or a cavity surface.
+      bool
+      in_a_container(const Vec<dim> &x) const;
+
+      /// Refuse a fluid box that reaches outside every container and
+      /// cavity of an enclosed scene (InputError naming the box).
+      void
+      check_fluid_blocks(const std::string &file) const;
+
       const SceneSettings                           &settings_;
       std::vector<std::unique_ptr<SurfaceMesh<dim>>> surfaces_;
       Vec<dim>                                       lower_, upper_, origin_;
