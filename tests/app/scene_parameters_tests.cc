@@ -29,21 +29,26 @@ namespace
 
 TEST(SceneParameters, DefaultGravityPointsDownTheLastAxis)
 {
-  std::string file;
-  const auto  s2 = parse("gravity_2d", "set Dimension = 2\n", file);
+  std::string       file;
+  const std::string box2 = "subsection Geometry\n  set Fluid boxes = 0,0 : "
+                           "0.01,0.01\nend\n";
+  const std::string box3 = "subsection Geometry\n  set Fluid boxes = 0,0,0 : "
+                           "0.01,0.01,0.01\nend\n";
+  const auto s2 = parse("gravity_2d", "set Dimension = 2\n" + box2, file);
   EXPECT_EQ(s2.gravity[0], 0.);
   EXPECT_EQ(s2.gravity[1], -9.81);
   EXPECT_EQ(s2.gravity[2], 0.);
   // 3D with the default: it used to be refused ("0,-9.81" is not a point of
   // 3 coordinates).
-  const auto s3 = parse("gravity_3d", "set Dimension = 3\n", file);
+  const auto s3 = parse("gravity_3d", "set Dimension = 3\n" + box3, file);
   EXPECT_EQ(s3.gravity[0], 0.);
   EXPECT_EQ(s3.gravity[1], 0.);
   EXPECT_EQ(s3.gravity[2], -9.81);
   // An explicit vector is taken as given.
   const auto s = parse(
     "gravity_given",
-    "set Dimension = 3\nsubsection Flow\n  set Gravity = 0,-9.81,0\nend\n",
+    "set Dimension = 3\nsubsection Flow\n  set Gravity = 0,-9.81,0\nend\n" +
+      box3,
     file);
   EXPECT_EQ(s.gravity[1], -9.81);
   EXPECT_EQ(s.gravity[2], 0.);
