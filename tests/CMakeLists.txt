@@ -1,6 +1,26 @@
 # GoogleTest suites under ctest, one executable per module; every TEST is its
 # own ctest entry. MPI suites run under `mpirun -np 2`.
+#
+# Labels: `unit` for the quick checks (`ctest -L unit`, all of them together
+# in about a minute on two cores), `regression` for the tests that run whole
+# scenes or cases for many steps (the lists below, gtest filter patterns per
+# executable; a new test that takes more than a few seconds belongs there).
 include(GoogleTest)
+
+set(SPHCAST_REGRESSION_sphcast_sph_tests
+  "FlowChannel.*:FlowDamBreak.*:FlowScene.ClosedTankEnergyNeverGrows:FlowScene.HydrostaticColumn2D*:"
+  "FlowScene.WallContactMonaghan1994KeepsMeltOffTheFirstWallRow:FlowSolidification.*:"
+  "FlowVariableSmoothing.ClosedTankEnergyNeverGrows:FlowVariableSmoothing.MomentumConservedInAPeriodicBox:"
+  "GeometrySurface.FillFractionAndProbeArrival:GeometrySurface.InletFilledCavityReachesFullFrozenMeltCounts:"
+  "GeometrySurface.PouredMeltKeepsItsVolumeWithInteriorSummation:HeatConductionCompositeWall.*:"
+  "HeatConductionSlab.ConvergenceOrder:SolidificationHardCases.OneKelvinFreezingRangeDoesNotOscillate:"
+  "SolidificationStefan.OnePhaseFrontWithinThreePercent")
+set(SPHCAST_REGRESSION_sphcast_fem_tests
+  "MouldAccuracy.HalfSpacesInContact:MouldAccuracy.SlabMatchesSeriesSolution*:"
+  "MouldAccuracy.TransientSpaceOrderLumpedAndConsistent:MouldLedger.ArkodeWithoutPrescribedTemperatures")
+set(SPHCAST_REGRESSION_sphcast_app_tests
+  "ImplicitCoupling.FlowingSceneConverges:Input/*:Restart.*:RunCases.*:Verification.Coupled*:"
+  "UserGuide.ShortPourFillsTheStepAndHeatsTheMould")
 
 set(SPHCAST_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMP_NUM_THREADS=1")
 
@@ -37,12 +57,23 @@ function(sphcast_add_gtest name dir)
   if(ARG_MPI_RANKS)
     add_test(NAME ${name}
              COMMAND ${SPHCAST_MPIEXEC} -np ${ARG_MPI_RANKS} --oversubscribe $<TARGET_FILE:${name}>)
-    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${SPHCAST_TEST_ENV}" PROCESSORS ${ARG_MPI_RANKS})
+    set_tests_properties(${name} PROPERTIES ENVIRONMENT "${SPHCAST_TEST_ENV}" PROCESSORS ${ARG_MPI_RANKS}
+                         LABELS unit)
   else()
     # The thread count and MPI's root permission are set by the test mains
     # and the command runner (gtest_discover_tests cannot forward a list of
     # environment variables).
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    string(JOIN "" _regression ${SPHCAST_REGRESSION_${name}})
+    if(_regression)
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                           TEST_FILTER "${_regression}"
+                           PROPERTIES LABELS regression)
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                           TEST_FILTER "-${_regression}"
+                           PROPERTIES LABELS unit)
+    else()
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+    endif()
   endif()
 endfunction()
 
