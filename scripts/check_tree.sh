@@ -37,7 +37,7 @@ mapfile -t sources < <(git ls-files '*.cc' '*.h')
 log=$(mktemp)
 if ! clang-format --dry-run --Werror "${sources[@]}" 2> "$log"; then
   echo "check_tree: not formatted (clang-format -i FILE fixes it):" >&2
-  grep -o '^[^:]*:[0-9]*:' "$log" | cut -d: -f1 | sort -u >&2
+  grep -oE '^[^ :]+:[0-9]+:[0-9]+: (warning|error)' "$log" | cut -d: -f1 | sort -u >&2
   status=1
 fi
 rm -f "$log"

@@ -1,5 +1,4 @@
 #include <sphcast/common/state_archive.h>
-
 #include <stdexcept>
 
 namespace sphcast

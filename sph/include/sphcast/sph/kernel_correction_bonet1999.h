@@ -59,7 +59,10 @@ namespace sphcast
        * @param df   `f_j - f_i` [unit of f]
        */
       void
-      add(const Vec<dim> &r_ij, const double F, const double V_j, const double df)
+      add(const Vec<dim> &r_ij,
+          const double    F,
+          const double    V_j,
+          const double    df)
       {
         // grad W ⊗ (x_j - x_i) = (r F) ⊗ (-r).
         const double s = -V_j * F;
@@ -158,7 +161,10 @@ namespace sphcast
           KernelCorrectionBonet1999<dim> c;
           const double                   f_i = f[i];
           cells.for_each_neighbour(
-            i, x, support, [&](const std::size_t j, const Vec<dim> &r, const double rn) {
+            i,
+            x,
+            support,
+            [&](const std::size_t j, const Vec<dim> &r, const double rn) {
               if (take_part(j))
                 c.add(r, W.gradient_factor(rn), volume[j], f[j] - f_i);
             });

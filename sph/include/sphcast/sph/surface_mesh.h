@@ -77,10 +77,10 @@ namespace sphcast
        * Per direction d, the facets normal to d vote for their coordinate
        * modulo dp with their area (length in 2D); the best-supported residue
        * wins (the smallest on a tie), and the bounding box's lower corner
-       * serves where no facet is normal to d. (The lower corner alone is off as soon as a
-       * slanted facet sets the box: the gravity plate's pouring cup put the
-       * lattice 1 mm off every wall at dp = 2.5 mm and lost 4.4 % of the
-       * cavity's particles.)
+       * serves where no facet is normal to d. (The lower corner alone is off as
+       * soon as a slanted facet sets the box: the gravity plate's pouring cup
+       * put the lattice 1 mm off every wall at dp = 2.5 mm and lost 4.4 % of
+       * the cavity's particles.)
        */
       Vec<dim>
       aligned_lattice_origin(double dp) const;
