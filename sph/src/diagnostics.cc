@@ -1,0 +1,301 @@
+/**
+ * @file
+ * Diagnostics of a scene: energies, the mass ledger, the leak check and
+ * its domain, probe arrival times, and the fill fraction with the fill
+ * region's lattice sites it is measured on.
+ */
+#include "simulation_implementation.h"
+
+#include <sphcast/common/input_error.h>
+
+namespace sphcast
+{
+  namespace sph
+  {
+    using namespace internal;
+
+    template <int dim>
+    void
+    Simulation<dim>::Implementation::set_leak_domain()
+    {
+      const SceneGeometry<dim> &G    = *geometry;
+      const double              wall = n_layers * dp;
+      if (!is_empty(s.domain, dim))
+        {
+          domain_lo = to_vec<dim>(s.domain.lower);
+          domain_hi = to_vec<dim>(s.domain.upper);
+        }
+      else
+        {
+          domain_lo = G.lower();
+          domain_hi = G.upper();
+          for (int d = 0; d < dim; ++d)
+            {
+              const double m = 0.1 * (domain_hi[d] - domain_lo[d]) + wall;
+              domain_lo[d] -= m;
+              domain_hi[d] += m;
+            }
+        }
+    }
+
+    template <int dim>
+    void
+    Simulation<dim>::Implementation::build_fill_sites(const std::string &file)
+    {
+      const SceneGeometry<dim> &G = *geometry;
+      // Fill region capacity: lattice points of the fluid space inside it.
+      if (!is_empty(s.fill_region, dim))
+        {
+          std::array<long long, dim> f0, f1;
+          for (int d = 0; d < dim; ++d)
+            {
+              f0[d] = static_cast<long long>(std::ceil(
+                (s.fill_region.lower[d] - G.lattice_origin()[d]) / dp - 0.5));
+              f1[d] = static_cast<long long>(std::floor(
+                (s.fill_region.upper[d] - G.lattice_origin()[d]) / dp - 0.5));
+              if (f1[d] < f0[d])
+                throw InputError(file,
+                                 "Probes/Fill region",
+                                 "thinner than one particle spacing",
+                                 "");
+            }
+          std::array<long long, dim> k = f0;
+          for (int d = 0; d < dim; ++d)
+            {
+              fill_first[d]     = f0[d];
+              fill_extent[d]    = f1[d] - f0[d] + 1;
+              lattice_origin[d] = G.lattice_origin()[d];
+            }
+          for (;;)
+            {
+              Vec<dim> x;
+              for (int d = 0; d < dim; ++d)
+                x[d] = G.lattice_origin()[d] + (k[d] + 0.5) * dp;
+              // The sites the initial fill would take (same lattice, same
+              // first-wall-row exclusion).
+              const bool site =
+                G.distance(x) > 0.4 * dp && in_box<dim>(x, s.fill_region);
+              fill_site.push_back(site);
+              if (site)
+                ++fill_capacity;
+              int d = 0;
+              for (; d < dim; ++d)
+                {
+                  if (++k[d] <= f1[d])
+                    break;
+                  k[d] = f0[d];
+                }
+              if (d == dim)
+                break;
+            }
+        }
+    }
+
+    template <int dim>
+    void
+    Simulation<dim>::Implementation::update_probes()
+    {
+      auto update = [this](const auto &W) {
+        for (std::size_t k = 0; k < s.probes.size(); ++k)
+          {
+            if (!std::isnan(arrival[k]))
+              continue;
+            // Arrived when the fluid's kernel-weighted volume fraction at the
+            // probe exceeds one half: the free surface has passed it.
+            double filled = 0.;
+            cells.for_each_point_near(
+              to_vec<dim>(s.probes[k].point),
+              p.position,
+              support,
+              [&](const std::size_t j, const Vec<dim> &, const double rn) {
+                if (p.kind[j] == ParticleKind::fluid)
+                  filled += p.mass[j] / p.density[j] * W.value(rn);
+              });
+            if (filled >= 0.5)
+              arrival[k] = time;
+          }
+      };
+      if (s.kernel == KernelType::cubic_spline)
+        update(CubicSplineKernel<dim>(h));
+      else
+        update(WendlandC2Kernel<dim>(h));
+    }
+
+    template <int dim>
+    void
+    Simulation<dim>::Implementation::check_leaks()
+    {
+      std::size_t       leaked = 0;
+      const std::size_t n      = p.n_particles();
+      const double      depth  = -0.5 * dp;
+      // clang-format off
+#pragma omp parallel for num_threads(n_threads) reduction(+ : leaked) schedule(static)
+      // clang-format on
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          if (p.kind[i] != ParticleKind::fluid)
+            continue;
+          const Vec<dim> &x   = p.position[i];
+          bool            out = false;
+          for (int d = 0; d < dim; ++d)
+            if (!s.periodic[d] && (x[d] < domain_lo[d] || x[d] > domain_hi[d]))
+              out = true;
+          if (!out && geometry->distance(x) < depth)
+            out = true;
+          if (!std::isfinite(x[0]))
+            out = true;
+          leaked += out;
+        }
+      n_leaked = leaked;
+    }
+
+    // Share of the fill region's fluid-space lattice sites with melt (fluid
+    // or frozen) closer than dp. Melt at rest on the lattice covers every
+    // site; melt that takes more room per particle than dp^d (the WCSPH
+    // free-surface volume error, docs/verification.md: 6-7 % after a
+    // poured jet's splash) covers them with fewer particles, which a
+    // particle count against the site count (Diagnostics::
+    // fill_mass_fraction) reports as a cavity that never fills. dp is the
+    // lattice spacing: the farthest a site is from its nearest particle in a
+    // continuous melt is dp/sqrt(2) (2D), dp sqrt(3)/2 (3D) on the lattice,
+    // a little more when disordered, and a site a spacing or more beyond the
+    // free surface stays empty.
+    template <int dim>
+    double
+    Simulation<dim>::Implementation::covered_fill_fraction() const
+    {
+      std::vector<std::uint8_t> covered(fill_site.size(), 0);
+      const std::size_t         n   = p.n_particles();
+      const double              dp2 = dp * dp;
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          if (p.kind[i] != ParticleKind::fluid &&
+              p.kind[i] != ParticleKind::frozen)
+            continue;
+          // Sites within dp of x: per direction the two lattice indices
+          // around it, k0 = floor((x - origin)/dp - 1/2) and k0 + 1.
+          std::array<long long, dim> k0{};
+          bool                       near_box = true;
+          for (int d = 0; d < dim; ++d)
+            {
+              const double u =
+                (p.position[i][d] - lattice_origin[d]) / dp - 0.5;
+              if (!(u > fill_first[d] - 2. &&
+                    u < fill_first[d] + fill_extent[d] + 1.))
+                near_box = false;
+              else
+                k0[d] = static_cast<long long>(std::floor(u));
+            }
+          if (!near_box)
+            continue;
+          for (int c = 0; c < (1 << dim); ++c)
+            {
+              std::size_t index = 0, stride = 1;
+              double      r2 = 0.;
+              bool        in = true;
+              for (int d = 0; d < dim; ++d)
+                {
+                  const long long kd = k0[d] + ((c >> d) & 1);
+                  const long long ld = kd - fill_first[d];
+                  if (ld < 0 || ld >= fill_extent[d])
+                    in = false;
+                  const double xd =
+                    lattice_origin[d] + (kd + 0.5) * dp - p.position[i][d];
+                  r2 += xd * xd;
+                  index += static_cast<std::size_t>(ld) * stride;
+                  stride *= static_cast<std::size_t>(fill_extent[d]);
+                }
+              if (in && r2 < dp2)
+                covered[index] = 1;
+            }
+        }
+      std::size_t n_covered = 0;
+      for (std::size_t k = 0; k < covered.size(); ++k)
+        n_covered += covered[k] & fill_site[k];
+      return static_cast<double>(n_covered) / fill_capacity;
+    }
+
+    template <int dim>
+    Diagnostics
+    Simulation<dim>::diagnostics() const
+    {
+      const Implementation &I = *impl;
+      const auto           &p = I.p;
+      Diagnostics           r;
+      double            ke = 0., pe = 0., ee = 0., mass = 0., err = 0., v2 = 0.;
+      std::size_t       in_fill = 0;
+      const bool        fill    = I.fill_capacity > 0;
+      const std::size_t n       = p.n_particles();
+      // clang-format off
+#pragma omp parallel for num_threads(I.n_threads) reduction(+ : ke, pe, ee, mass, in_fill) reduction(max : err, v2) schedule(static)
+      // clang-format on
+      for (std::size_t i = 0; i < n; ++i)
+        {
+          // Frozen melt stays in the mass ledger (it is still inside) and
+          // fills the cavity as much as liquid does (a chill freezing the
+          // first melt must not make the fill fraction fall), but neither
+          // moves nor stores elastic energy.
+          if (p.kind[i] == ParticleKind::frozen)
+            {
+              mass += p.mass[i];
+              if (fill && in_box<dim>(p.position[i], I.s.fill_region))
+                ++in_fill;
+            }
+          if (p.kind[i] != ParticleKind::fluid)
+            continue;
+          const double m = p.mass[i];
+          const auto  &e = I.eos[p.material[i]];
+          ke += 0.5 * m * norm_square(p.velocity[i]);
+          pe -= m * dot(I.g, p.position[i]);
+          ee += m * e.specific_elastic_energy(p.density[i]);
+          mass += m;
+          err =
+            std::max(err, std::abs(p.density[i] / e.reference_density() - 1.));
+          v2 = std::max(v2, norm_square(p.velocity[i]));
+          if (fill && in_box<dim>(p.position[i], I.s.fill_region))
+            ++in_fill;
+        }
+      r.kinetic_energy      = ke;
+      r.potential_energy    = pe;
+      r.elastic_energy      = ee;
+      r.wall_contact_energy = I.wall_contact_energy;
+      r.mass_inside         = mass;
+      r.mass_injected       = I.mass_injected;
+      r.mass_removed        = I.mass_removed;
+      r.n_leaked            = I.n_leaked;
+      r.max_density_error   = err;
+      r.max_speed           = std::sqrt(v2);
+      r.fill_mass_fraction =
+        fill ? std::min(1., static_cast<double>(in_fill) / I.fill_capacity) :
+               0.;
+      r.fill_fraction = fill ? I.covered_fill_fraction() : 0.;
+      return r;
+    }
+
+
+    template void
+    Simulation<2>::Implementation::set_leak_domain();
+    template void
+    Simulation<2>::Implementation::build_fill_sites(const std::string &);
+    template void
+    Simulation<2>::Implementation::update_probes();
+    template void
+    Simulation<2>::Implementation::check_leaks();
+    template double
+    Simulation<2>::Implementation::covered_fill_fraction() const;
+    template Diagnostics
+    Simulation<2>::diagnostics() const;
+    template void
+    Simulation<3>::Implementation::set_leak_domain();
+    template void
+    Simulation<3>::Implementation::build_fill_sites(const std::string &);
+    template void
+    Simulation<3>::Implementation::update_probes();
+    template void
+    Simulation<3>::Implementation::check_leaks();
+    template double
+    Simulation<3>::Implementation::covered_fill_fraction() const;
+    template Diagnostics
+    Simulation<3>::diagnostics() const;
+  } // namespace sph
+} // namespace sphcast
