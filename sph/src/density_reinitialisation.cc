@@ -7,8 +7,6 @@
  */
 #include "simulation_implementation.h"
 
-
-
 namespace sphcast
 {
   namespace sph
@@ -174,7 +172,6 @@ namespace sphcast
             }
         }
     }
-
 
     template void
     Simulation<2>::Implementation::shepard_pass();

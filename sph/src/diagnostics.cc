@@ -272,7 +272,6 @@ namespace sphcast
       return r;
     }
 
-
     template void
     Simulation<2>::Implementation::set_leak_domain();
     template void

@@ -44,22 +44,27 @@ namespace sphcast
     Simulation<dim>::Implementation::continuity_rates(const Kernel &W)
     {
       const double rho_ref = eos[0].reference_density();
-      switch (s.density_diffusion)
-        {
-          case DensityDiffusion::fourtakas2019:
-            continuity_pass<true>(
-              W,
-              DensityDiffusionFourtakas2019<dim>(
-                s.delta, h, c0, eta2, rho_ref, g, s.tait_gamma));
-            break;
-          case DensityDiffusion::molteni2009:
-            continuity_pass<true>(
-              W, DensityDiffusionMolteni2009<dim>(s.delta, h, c0, eta2));
-            break;
-          default:
-            continuity_pass<false>(
-              W, DensityDiffusionMolteni2009<dim>(0., h, c0, eta2));
-        }
+      for_wall_model([&](const auto &wall) {
+        switch (s.density_diffusion)
+          {
+            case DensityDiffusion::fourtakas2019:
+              continuity_pass<true>(
+                W,
+                DensityDiffusionFourtakas2019<dim>(
+                  s.delta, h, c0, eta2, rho_ref, g, s.tait_gamma),
+                wall);
+              break;
+            case DensityDiffusion::molteni2009:
+              continuity_pass<true>(
+                W,
+                DensityDiffusionMolteni2009<dim>(s.delta, h, c0, eta2),
+                wall);
+              break;
+            default:
+              continuity_pass<false>(
+                W, DensityDiffusionMolteni2009<dim>(0., h, c0, eta2), wall);
+          }
+      });
     }
 
     // The pair loops are symmetric: each fluid pair is evaluated once (from
@@ -69,13 +74,13 @@ namespace sphcast
     // With several threads each thread adds into its own accumulator, summed
     // in thread order afterwards: reproducible for a given thread count.
     template <int dim>
-    template <bool diffuse, class Kernel, class Diffusion>
+    template <bool diffuse, class Kernel, class Diffusion, class Wall>
     void
     Simulation<dim>::Implementation::continuity_pass(const Kernel    &W,
-                                                     const Diffusion &dd)
+                                                     const Diffusion &dd,
+                                                     const Wall      &wall)
     {
       const std::size_t n       = p.n_particles();
-      const bool        adami   = s.boundary == BoundaryModel::adami2012;
       const unsigned    T       = n_threads;
       const auto       &sorted  = cells.sorted_indices();
       const std::size_t f_begin = cells.group_range(0).first,
@@ -121,8 +126,9 @@ namespace sphcast
                   drho += d_i;
                   acc[j] += d_j;
                 });
-            // Walls weigh rho0 V0 like the fluid (see momentum_rates()).
-            if (adami)
+            // Walls weigh rho0 V0 like the fluid (FluidParticleTerms::
+            // wall_pair_mass).
+            if constexpr (Wall::in_continuity)
               {
                 double sum = 0.;
                 cells.for_each_neighbour_in_group(
@@ -131,7 +137,8 @@ namespace sphcast
                   x,
                   support,
                   [&](const std::size_t j, const Vec<dim> &r, const double rn) {
-                    sum += dot(v_i - v[j], r) * W.gradient_factor(rn, i, j);
+                    sum +=
+                      wall.continuity(v_i, j, r, W.gradient_factor(rn, i, j));
                   });
                 drho += eos[p.material[i]].reference_density() * V0 * sum;
               }
@@ -146,7 +153,6 @@ namespace sphcast
               p.density_rate[i] += thread_density_rates[t * n + i];
         }
     }
-
 
     template void
     Simulation<2>::Implementation::update_density(double);

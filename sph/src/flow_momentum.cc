@@ -2,12 +2,11 @@
  * @file
  * The momentum equation (seed eq. 17): the equation of state, the
  * symmetric pressure term and Cleary (1998) or Morris (1997) viscosity
- * between fluid particles, the wall model's fluid-wall pair term, gravity;
- * and the order of the passes that evaluate the accelerations.
+ * between fluid particles, the wall model's fluid-wall pair term (see
+ * Implementation::for_wall_model()), gravity; and the order of the passes
+ * that evaluate the accelerations.
  */
 #include "simulation_implementation.h"
-#include "wall_adami2012.h"
-#include "wall_monaghan1994.h"
 
 namespace sphcast
 {
@@ -38,28 +37,14 @@ namespace sphcast
     }
 
     // Momentum (seed eq. 17): symmetric pressure term, viscosity, walls,
-    // gravity; symmetric pair loop as continuity_pass(). The fluid-wall
-    // pairs are the wall model's (wall_adami2012.h, wall_monaghan1994.h).
+    // gravity; symmetric pair loop as continuity_pass(). The per-particle
+    // scratch first, which the wall model's pair term reads too.
     template <int dim>
     template <class Kernel>
     void
     Simulation<dim>::Implementation::momentum_rates(const Kernel &W)
     {
-      const std::size_t n     = p.n_particles();
-      const bool        adami = s.boundary == BoundaryModel::adami2012;
-      const ViscosityCleary1998<dim> cleary(xi, eta2);
-      const ViscosityMorris1997<dim> morris(eta2);
-      const ViscosityModel           visc            = s.viscosity;
-      const bool                     per_particle_mu = !p.viscosity.empty();
-      const bool   uniform_mu = !per_particle_mu && mu.size() == 1;
-      const double mu_ij_uniform =
-        uniform_mu && mu[0] > 0. ? 4. * mu[0] * mu[0] / (mu[0] + mu[0]) : 0.;
-      const unsigned    T       = n_threads;
-      const auto       &sorted  = cells.sorted_indices();
-      const std::size_t f_begin = cells.group_range(0).first,
-                        f_end   = cells.group_range(0).second;
-      const auto &x             = p.position;
-      const auto &v             = p.velocity;
+      const std::size_t n = p.n_particles();
       inverse_density.resize(n);
       pressure_over_density2.resize(n);
       for (std::size_t i = 0; i < n; ++i)
@@ -68,34 +53,38 @@ namespace sphcast
           pressure_over_density2[i] =
             p.pressure[i] * inverse_density[i] * inverse_density[i];
         }
-      const auto &ir  = inverse_density;
-      const auto &prr = pressure_over_density2;
       std::fill(p.acceleration.begin(), p.acceleration.end(), Vec<dim>());
-      if (T > 1)
-        thread_accelerations.assign(T * n, Vec<dim>());
-      std::size_t                    pairs          = 0;
-      double                         contact_energy = 0.;
-      const NoSlipWallViscosity<dim> wall_viscosity(
-        s.slip == SlipCondition::no_slip, visc, cleary, morris);
-      // Monaghan's repulsion: D = 0.1 c0^2, r0 = dp for the repulsive
-      // walls, r0 = 3/4 dp for the contact backstop behind dummy walls.
-      const double                        D = 0.1 * c0 * c0;
-      const WallMonaghan1994Momentum<dim> monaghan_wall{
-        RepulsionMonaghan1994<dim>(D, dp), v.data(), wall_viscosity};
-      const WallAdami2012Momentum<dim> adami_wall{
-        prr.data(),
-        p.density.data(),
-        v.data(),
-        wall_viscous_velocity.data(),
-        p.kind.data(),
-        adami && s.wall_impact_pressure == WallImpactPressure::zhang2017,
-        WallImpactPressureZhang2017<dim>(c0),
-        RepulsionMonaghan1994<dim>(D,
-                                   adami && s.wall_contact_force ==
-                                              WallContactForce::monaghan1994 ?
-                                     0.75 * dp :
-                                     0.),
-        wall_viscosity};
+      if (n_threads > 1)
+        thread_accelerations.assign(n_threads * n, Vec<dim>());
+      for_wall_model([&](const auto &wall) { momentum_pass(W, wall); });
+    }
+
+    // The fluid pairs' pressure and viscosity, the fluid-wall pairs of the
+    // wall model @p wall (its add() hook), gravity.
+    template <int dim>
+    template <class Kernel, class Wall>
+    void
+    Simulation<dim>::Implementation::momentum_pass(const Kernel &W,
+                                                   const Wall   &wall)
+    {
+      const std::size_t              n = p.n_particles();
+      const ViscosityCleary1998<dim> cleary(xi, eta2);
+      const ViscosityMorris1997<dim> morris(eta2);
+      const ViscosityModel           visc            = s.viscosity;
+      const bool                     per_particle_mu = !p.viscosity.empty();
+      const bool   uniform_mu = !per_particle_mu && mu.size() == 1;
+      const double mu_ij_uniform =
+        uniform_mu && mu[0] > 0. ? 4. * mu[0] * mu[0] / (mu[0] + mu[0]) : 0.;
+      const unsigned    T        = n_threads;
+      const auto       &sorted   = cells.sorted_indices();
+      const std::size_t f_begin  = cells.group_range(0).first,
+                        f_end    = cells.group_range(0).second;
+      const auto &x              = p.position;
+      const auto &v              = p.velocity;
+      const auto &ir             = inverse_density;
+      const auto &prr            = pressure_over_density2;
+      std::size_t pairs          = 0;
+      double      contact_energy = 0.;
       // clang-format off
 #pragma omp parallel num_threads(T) reduction(+ : pairs, contact_energy)
       // clang-format on
@@ -170,10 +159,7 @@ namespace sphcast
                 ++local_pairs;
                 const double F  = W.gradient_factor(rn, i, j);
                 const double r2 = rn * rn;
-                if (adami)
-                  adami_wall.add(fi, j, r, rn, r2, F, a, contact_energy);
-                else
-                  monaghan_wall.add(fi, j, r, rn, r2, F, a, contact_energy);
+                wall.add(fi, j, r, rn, r2, F, a, contact_energy);
               });
             acc[i] += a;
             pairs += local_pairs;
@@ -190,7 +176,6 @@ namespace sphcast
       interactions        = pairs;
       wall_contact_energy = contact_energy;
     }
-
 
     template void
     Simulation<2>::Implementation::evaluate_accelerations();

@@ -7,8 +7,6 @@
  */
 #include "simulation_implementation.h"
 
-
-
 namespace sphcast
 {
   namespace sph
@@ -68,7 +66,6 @@ namespace sphcast
         m->renumbered(old_of_new);
       cells_valid = false;
     }
-
 
     template void
     Simulation<2>::Implementation::build_cells();

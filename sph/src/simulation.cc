@@ -3,8 +3,9 @@
  * Simulation<dim>, the weakly compressible SPH flow solver of the melt: its
  * public interface and the step that drives the physics held in the files
  * beside it (particle_generation.cc, flow_continuity.cc, flow_momentum.cc,
- * wall_adami2012.cc, inflow_outflow.cc, pistons.cc, time_integration.cc,
- * density_reinitialisation.cc, diagnostics.cc, simulation_state.cc).
+ * boundary_extrapolation.cc, inflow_outflow.cc, pistons.cc,
+ * time_integration.cc, density_reinitialisation.cc, diagnostics.cc,
+ * simulation_state.cc).
  */
 
 #include "simulation_implementation.h"

@@ -10,6 +10,8 @@
 #define sphcast_sph_simulation_implementation_h
 
 #include "flow_pair_terms.h"
+#include "wall_adami2012.h"
+#include "wall_monaghan1994.h"
 
 #include <algorithm>
 #include <array>
@@ -316,22 +318,78 @@ namespace sphcast
         else
           with(WendlandC2Kernel<dim>(h));
       }
+      /**
+       * Call @p f with the scene's wall model (SceneSettings::boundary),
+       * a set of inlined hooks that the boundary, continuity and momentum
+       * passes call in their pair loops:
+       *  - `extrapolates`: whether the boundary particles take their state
+       *    from their fluid neighbours, through
+       *    `extrapolate(w, eos, g - a_w, sum W, sum P W, sum rho r W,
+       *    sum v W)`; otherwise they rest at rho0 and zero pressure;
+       *  - `in_continuity`: whether the walls enter the continuity
+       *    equation, through `continuity(v_i, j, r, F)` (times rho0 V0);
+       *  - `add(i, j, r, rn, r^2, F, a, energy)`: the fluid-wall pair's
+       *    acceleration of fluid particle i.
+       * WallAdami2012 (wall_adami2012.h) and WallMonaghan1994
+       * (wall_monaghan1994.h) are the models; a new one is a new header
+       * with these hooks and a case here, and the passes stay as they
+       * are. The momentum hook reads pressure_over_density2: the momentum
+       * pass fills it before it asks for the model.
+       */
+      template <class F>
+      void
+      for_wall_model(const F &f)
+      {
+        const internal::NoSlipWallViscosity<dim> viscosity(
+          s.slip == SlipCondition::no_slip,
+          s.viscosity,
+          ViscosityCleary1998<dim>(xi, eta2),
+          ViscosityMorris1997<dim>(eta2));
+        // Monaghan's repulsion strength, D = 0.1 c0^2
+        // (wall_monaghan1994.h), for both models.
+        const double D = 0.1 * c0 * c0;
+        if (s.boundary == BoundaryModel::adami2012)
+          f(internal::WallAdami2012<dim>{
+            p.pressure.data(),
+            p.density.data(),
+            p.velocity.data(),
+            wall_viscous_velocity.data(),
+            p.kind.data(),
+            pressure_over_density2.data(),
+            s.wall_impact_pressure == WallImpactPressure::zhang2017,
+            WallImpactPressureZhang2017<dim>(c0),
+            RepulsionMonaghan1994<dim>(D,
+                                       s.wall_contact_force ==
+                                           WallContactForce::monaghan1994 ?
+                                         0.75 * dp :
+                                         0.),
+            viscosity});
+        else
+          f(internal::WallMonaghan1994<dim>{RepulsionMonaghan1994<dim>(D, dp),
+                                            p.velocity.data(),
+                                            viscosity});
+      }
       /// Pressure, density and no-slip velocity of the boundary particles
-      /// (wall_adami2012.cc).
+      /// (boundary_extrapolation.cc).
       void
       extrapolate_boundary();
-      template <class Kernel>
+      template <class Kernel, class Wall>
       void
-      boundary_extrapolation(const Kernel &W);
+      boundary_extrapolation(const Kernel &W, const Wall &wall);
       template <class Kernel>
       void
       continuity_rates(const Kernel &W);
-      template <bool diffuse, class Kernel, class Diffusion>
+      template <bool diffuse, class Kernel, class Diffusion, class Wall>
       void
-      continuity_pass(const Kernel &W, const Diffusion &diffusion);
+      continuity_pass(const Kernel    &W,
+                      const Diffusion &diffusion,
+                      const Wall      &wall);
       template <class Kernel>
       void
       momentum_rates(const Kernel &W);
+      template <class Kernel, class Wall>
+      void
+      momentum_pass(const Kernel &W, const Wall &wall);
       void
       update_density(double dt);
       /// Shepard reinitialisation and interior summation when due

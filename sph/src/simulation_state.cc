@@ -170,7 +170,6 @@ namespace sphcast
         I.build_cells();
     }
 
-
     template void
     Simulation<2>::save_state(StateArchive &) const;
     template void

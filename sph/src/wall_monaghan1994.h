@@ -1,13 +1,16 @@
 /**
  * @file
- * The fluid-wall pair term of Monaghan's (1994) repulsive walls in the
- * momentum equation. Internal to the library.
+ * Monaghan's (1994) repulsive walls as a wall model (see
+ * Simulation::Implementation::for_wall_model()): a force on the fluid
+ * from one layer of wall particles, which carry no pressure and stay out
+ * of the continuity equation. Internal to the library.
  */
 #ifndef sphcast_sph_wall_monaghan1994_h
 #define sphcast_sph_wall_monaghan1994_h
 
 #include "flow_pair_terms.h"
 
+#include <sphcast/sph/equation_of_state_tait.h>
 #include <sphcast/sph/repulsion_monaghan1994.h>
 
 namespace sphcast
@@ -17,25 +20,31 @@ namespace sphcast
     namespace internal
     {
       /**
-       * Momentum of a fluid particle i from a particle j of a repulsive
-       * wall (BoundaryModel::monaghan1994): Monaghan's repulsion with
-       * r0 = dp and D = 0.1 c0^2, strong enough to stop a particle at the
-       * sound speed's tenth (the flow's scale), soft enough that its
-       * stiffness 8 D/r0^2 stays inside the acoustic step; plus the no-slip
-       * viscosity against j's own velocity at i's density. The wall carries
-       * no pressure.
+       * Repulsive walls (BoundaryModel::monaghan1994): Monaghan's
+       * repulsion with r0 = dp and D = 0.1 c0^2, strong enough to stop a
+       * particle at the sound speed's tenth (the flow's scale), soft enough
+       * that its stiffness 8 D/r0^2 stays inside the acoustic step; plus
+       * the no-slip viscosity against the wall particle's own velocity at
+       * the fluid particle's density. The wall particles rest at rho0 and
+       * zero pressure.
        */
       template <int dim>
-      struct WallMonaghan1994Momentum
+      struct WallMonaghan1994
       {
+        /// The boundary particles keep the resting state.
+        static constexpr bool extrapolates = false;
+        /// The walls stay out of the continuity equation.
+        static constexpr bool in_continuity = false;
+
         RepulsionMonaghan1994<dim> repulsion;
         /// Velocity of every particle [m/s].
         const Vec<dim>          *velocity;
         NoSlipWallViscosity<dim> viscosity;
 
         /**
-         * Add j's contribution to @p a [m/s^2]; the repulsion holds no
-         * energy in the diagnostics.
+         * Add wall particle j's contribution to the acceleration @p a of
+         * fluid particle i [m/s^2]; the repulsion holds no energy in the
+         * diagnostics.
          * @param r x_i - x_j [m], of length @p rn, |r|^2 = @p r2
          * @param F kernel gradient factor [1/m^(d+2)]
          */
