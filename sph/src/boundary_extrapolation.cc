@@ -46,8 +46,11 @@ namespace sphcast
           if constexpr (Wall::extrapolates)
             {
               // Wall acceleration (pistons, inlets) enters the pressure
-              // extrapolation; static walls have none.
-              const Vec<dim> a_w   = wall_acceleration(w);
+              // extrapolation; static walls have none (and a scene without
+              // moving walls skips the call, once per boundary particle).
+              const Vec<dim> a_w   = piston_of.empty() && inlet_of.empty() ?
+                                       Vec<dim>() :
+                                       wall_acceleration(w);
               const Vec<dim> ga    = g - a_w;
               double         sum_w = 0., sum_p = 0.;
               Vec<dim>       sum_rho_r, sum_v;
