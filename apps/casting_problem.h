@@ -8,8 +8,8 @@
 #include <sphcast/coupling/melt_mould_coupling.h>
 #include <sphcast/fem/mould_settings.h>
 #include <sphcast/fem/mould_solver.h>
-#include <sphcast/sph/heat_physics_module.h>
-#include <sphcast/sph/heat_settings.h>
+#include <sphcast/sph/heat/heat_physics_module.h>
+#include <sphcast/sph/heat/heat_settings.h>
 #include <sphcast/sph/scene_settings.h>
 #include <sphcast/sph/simulation.h>
 #include <string>

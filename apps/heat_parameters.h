@@ -1,7 +1,7 @@
 #ifndef sphcast_apps_heat_parameters_h
 #define sphcast_apps_heat_parameters_h
 
-#include <sphcast/sph/heat_settings.h>
+#include <sphcast/sph/heat/heat_settings.h>
 #include <string>
 
 namespace dealii

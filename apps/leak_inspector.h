@@ -2,7 +2,7 @@
 #define sphcast_apps_leak_inspector_h
 
 #include <memory>
-#include <sphcast/sph/scene_geometry.h>
+#include <sphcast/sph/geometry/scene_geometry.h>
 #include <sphcast/sph/simulation.h>
 #include <string>
 

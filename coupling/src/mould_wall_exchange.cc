@@ -1,9 +1,9 @@
 #include <cmath>
 #include <omp.h>
 #include <sphcast/coupling/mould_wall_exchange.h>
-#include <sphcast/sph/heat_conduction_cleary1999.h>
-#include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
-#include <sphcast/sph/kernel_wendland1995.h>
+#include <sphcast/sph/heat/heat_conduction_cleary1999.h>
+#include <sphcast/sph/kernels/kernel_cubic_spline_monaghan1992.h>
+#include <sphcast/sph/kernels/kernel_wendland1995.h>
 #include <sphcast/sph/state_io.h>
 #include <sphcast/sph/time_table.h>
 #include <stdexcept>

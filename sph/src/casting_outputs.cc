@@ -1,5 +1,5 @@
 #include <cmath>
-#include <sphcast/sph/casting_outputs.h>
+#include <sphcast/sph/solidification/casting_outputs.h>
 #include <stdexcept>
 
 namespace sphcast

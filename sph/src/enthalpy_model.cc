@@ -1,6 +1,6 @@
 #include <algorithm>
 #include <cmath>
-#include <sphcast/sph/enthalpy_model.h>
+#include <sphcast/sph/heat/enthalpy_model.h>
 #include <stdexcept>
 
 namespace sphcast

@@ -6,8 +6,8 @@
  */
 #include "simulation_implementation.h"
 
-#include <sphcast/sph/density_diffusion_fourtakas2019.h>
-#include <sphcast/sph/density_diffusion_molteni2009.h>
+#include <sphcast/sph/flow/density_diffusion_fourtakas2019.h>
+#include <sphcast/sph/flow/density_diffusion_molteni2009.h>
 
 namespace sphcast
 {

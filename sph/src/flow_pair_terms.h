@@ -9,10 +9,10 @@
 #define sphcast_sph_flow_pair_terms_h
 
 #include <cstddef>
+#include <sphcast/sph/flow/viscosity_cleary1998.h>
+#include <sphcast/sph/flow/viscosity_morris1997.h>
 #include <sphcast/sph/scene_settings.h>
 #include <sphcast/sph/vec.h>
-#include <sphcast/sph/viscosity_cleary1998.h>
-#include <sphcast/sph/viscosity_morris1997.h>
 
 // The pair lambdas are the hot loop; GCC otherwise keeps the larger ones
 // out of line (a call per pair).

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <limits>
 #include <omp.h>
-#include <sphcast/sph/heat_conduction_cleary1999.h>
-#include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
-#include <sphcast/sph/kernel_wendland1995.h>
+#include <sphcast/sph/heat/heat_conduction_cleary1999.h>
+#include <sphcast/sph/kernels/kernel_cubic_spline_monaghan1992.h>
+#include <sphcast/sph/kernels/kernel_wendland1995.h>
 #include <stdexcept>
 
 namespace sphcast

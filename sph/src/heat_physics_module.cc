@@ -1,4 +1,4 @@
-#include <sphcast/sph/heat_physics_module.h>
+#include <sphcast/sph/heat/heat_physics_module.h>
 #include <sphcast/sph/scene_settings.h>
 #include <stdexcept>
 

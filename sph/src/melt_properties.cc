@@ -1,5 +1,5 @@
 #include <sphcast/common/units.h>
-#include <sphcast/sph/melt_properties.h>
+#include <sphcast/sph/heat/melt_properties.h>
 #include <stdexcept>
 
 namespace sphcast

@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <limits>
 #include <sphcast/common/input_error.h>
-#include <sphcast/sph/scene_geometry.h>
-#include <sphcast/sph/surface_mesh.h>
+#include <sphcast/sph/geometry/scene_geometry.h>
+#include <sphcast/sph/geometry/surface_mesh.h>
 #include <string>
 
 namespace sphcast

@@ -20,10 +20,10 @@
 #include <limits>
 #include <memory>
 #include <omp.h>
-#include <sphcast/sph/equation_of_state_tait.h>
-#include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
-#include <sphcast/sph/kernel_wendland1995.h>
-#include <sphcast/sph/scene_geometry.h>
+#include <sphcast/sph/flow/equation_of_state_tait.h>
+#include <sphcast/sph/geometry/scene_geometry.h>
+#include <sphcast/sph/kernels/kernel_cubic_spline_monaghan1992.h>
+#include <sphcast/sph/kernels/kernel_wendland1995.h>
 #include <sphcast/sph/simulation.h>
 #include <string>
 #include <type_traits>

@@ -1,6 +1,6 @@
 #include <algorithm>
 #include <cmath>
-#include <sphcast/sph/solidification_curve.h>
+#include <sphcast/sph/solidification/solidification_curve.h>
 #include <stdexcept>
 
 namespace sphcast

@@ -6,7 +6,7 @@
 #include <limits>
 #include <map>
 #include <sphcast/common/input_error.h>
-#include <sphcast/sph/surface_mesh.h>
+#include <sphcast/sph/geometry/surface_mesh.h>
 #include <sstream>
 
 namespace sphcast

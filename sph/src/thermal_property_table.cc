@@ -1,6 +1,6 @@
 #include <algorithm>
 #include <cmath>
-#include <sphcast/sph/thermal_property_table.h>
+#include <sphcast/sph/heat/thermal_property_table.h>
 #include <stdexcept>
 
 namespace sphcast

@@ -2,9 +2,9 @@
 #include <cmath>
 #include <limits>
 #include <omp.h>
-#include <sphcast/sph/solidification_coherency.h>
-#include <sphcast/sph/solidification_viscosity_krieger1959.h>
-#include <sphcast/sph/thermal_solver.h>
+#include <sphcast/sph/heat/thermal_solver.h>
+#include <sphcast/sph/solidification/solidification_coherency.h>
+#include <sphcast/sph/solidification/solidification_viscosity_krieger1959.h>
 #include <stdexcept>
 
 namespace sphcast

@@ -14,10 +14,10 @@
 #include "flow_pair_terms.h"
 
 #include <algorithm>
-#include <sphcast/sph/equation_of_state_tait.h>
+#include <sphcast/sph/flow/equation_of_state_tait.h>
 #include <sphcast/sph/particles.h>
-#include <sphcast/sph/repulsion_monaghan1994.h>
-#include <sphcast/sph/wall_impact_pressure_zhang2017.h>
+#include <sphcast/sph/walls/repulsion_monaghan1994.h>
+#include <sphcast/sph/walls/wall_impact_pressure_zhang2017.h>
 
 namespace sphcast
 {

@@ -10,8 +10,8 @@
 
 #include "flow_pair_terms.h"
 
-#include <sphcast/sph/equation_of_state_tait.h>
-#include <sphcast/sph/repulsion_monaghan1994.h>
+#include <sphcast/sph/flow/equation_of_state_tait.h>
+#include <sphcast/sph/walls/repulsion_monaghan1994.h>
 
 namespace sphcast
 {

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <gtest/gtest.h>
 #include <sphcast/common/input_error.h>
-#include <sphcast/sph/scene_geometry.h>
+#include <sphcast/sph/geometry/scene_geometry.h>
 
 using namespace sphcast;
 

@@ -1,10 +1,10 @@
 // T(H), solid fraction (lever rule, Scheil, pure metal) and property tables.
 #include <cmath>
 #include <gtest/gtest.h>
-#include <sphcast/sph/enthalpy_model.h>
-#include <sphcast/sph/melt_properties.h>
-#include <sphcast/sph/solidification_curve.h>
-#include <sphcast/sph/thermal_property_table.h>
+#include <sphcast/sph/heat/enthalpy_model.h>
+#include <sphcast/sph/heat/melt_properties.h>
+#include <sphcast/sph/heat/thermal_property_table.h>
+#include <sphcast/sph/solidification/solidification_curve.h>
 #include <stdexcept>
 
 using namespace sphcast::sph;

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <memory>
-#include <sphcast/sph/heat_physics_module.h>
+#include <sphcast/sph/heat/heat_physics_module.h>
 #include <sphcast/sph/simulation.h>
 #include <sphcast/verification/flow_reference_scenes.h>
 

@@ -10,9 +10,9 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <sphcast/common/input_error.h>
-#include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
+#include <sphcast/sph/geometry/surface_mesh.h>
+#include <sphcast/sph/kernels/kernel_cubic_spline_monaghan1992.h>
 #include <sphcast/sph/simulation.h>
-#include <sphcast/sph/surface_mesh.h>
 #include <string>
 #include <vector>
 

@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <limits>
-#include <sphcast/sph/heat_conduction_cleary1999.h>
+#include <sphcast/sph/heat/heat_conduction_cleary1999.h>
+#include <sphcast/sph/heat/thermal_solver.h>
 #include <sphcast/sph/physics_module.h>
-#include <sphcast/sph/thermal_solver.h>
 #include <vector>
 
 using namespace sphcast::sph;

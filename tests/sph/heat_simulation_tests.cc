@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <memory>
-#include <sphcast/sph/heat_physics_module.h>
+#include <sphcast/sph/heat/heat_physics_module.h>
 #include <sphcast/sph/scene_settings.h>
 #include <sphcast/sph/simulation.h>
 

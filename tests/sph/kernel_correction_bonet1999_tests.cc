@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <random>
-#include <sphcast/sph/kernel_correction_bonet1999.h>
-#include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
-#include <sphcast/sph/kernel_wendland1995.h>
+#include <sphcast/sph/kernels/kernel_correction_bonet1999.h>
+#include <sphcast/sph/kernels/kernel_cubic_spline_monaghan1992.h>
+#include <sphcast/sph/kernels/kernel_wendland1995.h>
 
 using namespace sphcast::sph;
 

@@ -2,8 +2,8 @@
 // cubic spline (Monaghan 1992) and Wendland C2 (1995) kernels.
 #include <cmath>
 #include <gtest/gtest.h>
-#include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
-#include <sphcast/sph/kernel_wendland1995.h>
+#include <sphcast/sph/kernels/kernel_cubic_spline_monaghan1992.h>
+#include <sphcast/sph/kernels/kernel_wendland1995.h>
 #include <sphcast/sph/vec.h>
 
 using namespace sphcast::sph;

@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 #include <memory>
 #include <sphcast/common/state_archive.h>
-#include <sphcast/sph/heat_physics_module.h>
+#include <sphcast/sph/heat/heat_physics_module.h>
 #include <sphcast/sph/simulation.h>
 
 using namespace sphcast;

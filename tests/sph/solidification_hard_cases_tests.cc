@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
-#include <sphcast/sph/casting_outputs.h>
-#include <sphcast/sph/heat_conduction_cleary1999.h>
-#include <sphcast/sph/solidification_coherency.h>
-#include <sphcast/sph/solidification_viscosity_krieger1959.h>
-#include <sphcast/sph/thermal_solver.h>
+#include <sphcast/sph/heat/heat_conduction_cleary1999.h>
+#include <sphcast/sph/heat/thermal_solver.h>
+#include <sphcast/sph/solidification/casting_outputs.h>
+#include <sphcast/sph/solidification/solidification_coherency.h>
+#include <sphcast/sph/solidification/solidification_viscosity_krieger1959.h>
 
 using namespace sphcast::sph;
 using namespace sphcast::sph::heat_test;

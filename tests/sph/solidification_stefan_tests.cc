@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
-#include <sphcast/sph/thermal_solver.h>
+#include <sphcast/sph/heat/thermal_solver.h>
 
 using namespace sphcast::sph;
 using namespace sphcast::sph::heat_test;

@@ -3,9 +3,9 @@
 // pressure of dummy walls.
 #include <cmath>
 #include <gtest/gtest.h>
-#include <sphcast/sph/repulsion_monaghan1994.h>
 #include <sphcast/sph/vec.h>
-#include <sphcast/sph/wall_impact_pressure_zhang2017.h>
+#include <sphcast/sph/walls/repulsion_monaghan1994.h>
+#include <sphcast/sph/walls/wall_impact_pressure_zhang2017.h>
 
 using namespace sphcast::sph;
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sphcast/fem/piecewise_linear.h>
-#include <sphcast/sph/kernel_cubic_spline_monaghan1992.h>
+#include <sphcast/sph/kernels/kernel_cubic_spline_monaghan1992.h>
 
 int
 main()

@@ -6,7 +6,7 @@
 #include <sphcast/coupling/energy_ledger.h>
 #include <sphcast/coupling/mould_wall_exchange.h>
 #include <sphcast/fem/mould_solver.h>
-#include <sphcast/sph/heat_physics_module.h>
+#include <sphcast/sph/heat/heat_physics_module.h>
 #include <sphcast/sph/simulation.h>
 #include <vector>
 

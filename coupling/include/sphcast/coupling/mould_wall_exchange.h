@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <sphcast/sph/heat_physics_module.h>
+#include <sphcast/sph/heat/heat_physics_module.h>
 #include <sphcast/sph/physics_module.h>
 #include <sphcast/sph/scene_settings.h>
 #include <vector>

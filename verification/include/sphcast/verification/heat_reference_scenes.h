@@ -9,9 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <sphcast/sph/heat/thermal_solver.h>
 #include <sphcast/sph/neighbour_search.h>
 #include <sphcast/sph/particles.h>
-#include <sphcast/sph/thermal_solver.h>
 #include <stdexcept>
 #include <utility>
 

@@ -1,7 +1,7 @@
 #ifndef sphcast_sph_solidification_curve_h
 #define sphcast_sph_solidification_curve_h
 
-#include <sphcast/sph/heat_settings.h>
+#include <sphcast/sph/heat/heat_settings.h>
 
 namespace sphcast
 {

@@ -2,7 +2,7 @@
 #define sphcast_sph_solidification_coherency_h
 
 #include <cstddef>
-#include <sphcast/sph/heat_settings.h>
+#include <sphcast/sph/heat/heat_settings.h>
 #include <sphcast/sph/particles.h>
 
 namespace sphcast

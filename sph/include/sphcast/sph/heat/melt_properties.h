@@ -1,7 +1,7 @@
 #ifndef sphcast_sph_melt_properties_h
 #define sphcast_sph_melt_properties_h
 
-#include <sphcast/sph/thermal_property_table.h>
+#include <sphcast/sph/heat/thermal_property_table.h>
 #include <string>
 #include <vector>
 

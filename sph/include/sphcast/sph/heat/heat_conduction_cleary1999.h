@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <sphcast/sph/heat_settings.h>
+#include <sphcast/sph/heat/heat_settings.h>
 #include <sphcast/sph/neighbour_search.h>
 #include <sphcast/sph/particles.h>
 #include <sphcast/sph/vec.h>

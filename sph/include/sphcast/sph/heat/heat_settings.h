@@ -2,7 +2,7 @@
 #define sphcast_sph_heat_settings_h
 
 #include <sphcast/common/units.h>
-#include <sphcast/sph/melt_properties.h>
+#include <sphcast/sph/heat/melt_properties.h>
 
 namespace sphcast
 {

@@ -2,9 +2,9 @@
 #define sphcast_sph_enthalpy_model_h
 
 #include <optional>
-#include <sphcast/sph/heat_settings.h>
-#include <sphcast/sph/melt_properties.h>
-#include <sphcast/sph/solidification_curve.h>
+#include <sphcast/sph/heat/heat_settings.h>
+#include <sphcast/sph/heat/melt_properties.h>
+#include <sphcast/sph/solidification/solidification_curve.h>
 
 namespace sphcast
 {

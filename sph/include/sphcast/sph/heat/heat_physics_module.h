@@ -2,9 +2,9 @@
 #define sphcast_sph_heat_physics_module_h
 
 #include <memory>
-#include <sphcast/sph/heat_settings.h>
+#include <sphcast/sph/heat/heat_settings.h>
+#include <sphcast/sph/heat/thermal_solver.h>
 #include <sphcast/sph/physics_module.h>
-#include <sphcast/sph/thermal_solver.h>
 #include <string>
 #include <vector>
 

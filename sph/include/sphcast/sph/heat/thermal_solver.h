@@ -4,13 +4,13 @@
 #include <cstdint>
 #include <optional>
 #include <sphcast/common/state_archive.h>
-#include <sphcast/sph/casting_outputs.h>
-#include <sphcast/sph/enthalpy_model.h>
-#include <sphcast/sph/heat_conduction_cleary1999.h>
-#include <sphcast/sph/heat_settings.h>
+#include <sphcast/sph/heat/enthalpy_model.h>
+#include <sphcast/sph/heat/heat_conduction_cleary1999.h>
+#include <sphcast/sph/heat/heat_settings.h>
+#include <sphcast/sph/heat/thermal_energy_ledger.h>
 #include <sphcast/sph/neighbour_search.h>
 #include <sphcast/sph/particles.h>
-#include <sphcast/sph/thermal_energy_ledger.h>
+#include <sphcast/sph/solidification/casting_outputs.h>
 #include <vector>
 
 namespace sphcast

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sphcast/sph/heat_settings.h>
+#include <sphcast/sph/heat/heat_settings.h>
 
 namespace sphcast
 {
