@@ -502,12 +502,11 @@ namespace sphcast
 
 
 
-      /// The `Boundary N` sections, each boundary named at most once and,
-      /// stand-alone, no cavity boundary among them; @p prm inside `Mould`.
+      /// The `Boundary N` sections, each boundary named at most once and
+      /// no cavity boundary among them; @p prm inside `Mould`.
       void
       parse_boundary_parameters(ParameterHandler  &prm,
                                 const std::string &p,
-                                const bool         standalone,
                                 MouldSettings     &s)
       {
         const std::string       &file = s.input_file;
@@ -850,7 +849,7 @@ namespace sphcast
       parse_mould_entries(prm, p, *this);
       parse_mesh_parameters(prm, p, *this);
       parse_material_parameters(prm, p, *this);
-      parse_boundary_parameters(prm, p, standalone, *this);
+      parse_boundary_parameters(prm, p, *this);
       parse_solver_parameters(prm, p, *this);
       parse_refinement_parameters(prm, p, *this);
       cavity_condition.parameter_path = p + "Cavity";
