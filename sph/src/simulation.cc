@@ -38,6 +38,9 @@ namespace sphcast
       I.modules.push_back(module);
       StepContext<dim> ctx = I.context();
       module->initialise(ctx);
+      // The accelerations the first kick uses include the module's force.
+      if (I.flow_active())
+        module->add_accelerations(ctx);
     }
 
     template <int dim>
@@ -85,6 +88,8 @@ namespace sphcast
         {
           I.update_density(dt);
           I.evaluate_accelerations();
+          for (auto &mod : I.modules)
+            mod->add_accelerations(ctx);
           I.final_kick(dt);
         }
       // Each module is its own section ("module:" + name), the melt-mould

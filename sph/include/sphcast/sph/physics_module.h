@@ -59,8 +59,9 @@ namespace sphcast
      *  2. the flow's kick-drift (skipped when the flow is disabled), inflow,
      *     outflow and reordering; renumbered()/added() when particles moved in
      *     memory or appeared;
-     *  3. the neighbour search on the new positions, the flow's rates, then
-     *     compute_rates() of every module;
+     *  3. the neighbour search on the new positions, the flow's rates and
+     *     add_accelerations() of every module, then compute_rates() of
+     *     every module;
      *  4. the flow's final kick, then integrate() of every module.
      * A thermal-only scene (flow disabled) runs 1, 3 and 4 with no
      * continuity/momentum work; the cell list is then built once and reused
@@ -87,6 +88,24 @@ namespace sphcast
       {
         return std::numeric_limits<double>::infinity();
       }
+
+      /**
+       * A force of this term: add its acceleration [m/s^2] to
+       * `particles.acceleration` of the particles it acts on, on the
+       * current positions and (half-kicked) velocities; the cell list is
+       * valid. Runs right after the flow's own forces (pressure, viscosity,
+       * walls, gravity) and before the final kick, so the sum serves both
+       * halves of the kick and the step's force limit; also once when the
+       * module is added to a flowing scene. Only with the flow on; the
+       * default adds nothing. A new force (surface tension, a drag, an
+       * electromagnetic stirring term) is a module that overrides this.
+       * Flow/Gravity is not such a force: Adami's wall pressure and
+       * Fourtakas' density diffusion use it too, which a module's force
+       * does not enter.
+       */
+      virtual void
+      add_accelerations(StepContext<dim> &)
+      {}
 
       /// Rates on the current positions; the cell list is valid.
       virtual void
