@@ -22,6 +22,18 @@ namespace sphcast
         return buffer;
       }
 
+      /// Signed distance to the box of container @p c [m], negative
+      /// inside; an open top reaches up without end.
+      template <int dim>
+      double
+      container_box_distance(const Vec<dim> &x, const Container &c)
+      {
+        Vec<dim> hi = to_vec<dim>(c.box.upper);
+        if (c.open_top)
+          hi[dim - 1] = std::numeric_limits<double>::max() / 4;
+        return box_distance<dim>(x, to_vec<dim>(c.box.lower), hi);
+      }
+
       template <int dim>
       double
       cylinder_distance(const Vec<dim> &x, const Cylinder &c)
@@ -143,13 +155,8 @@ namespace sphcast
     SceneGeometry<dim>::in_a_container(const Vec<dim> &x) const
     {
       for (const auto &c : settings_.containers)
-        {
-          Vec<dim> hi = to_vec<dim>(c.box.upper);
-          if (c.open_top)
-            hi[dim - 1] = std::numeric_limits<double>::max() / 4;
-          if (box_distance<dim>(x, to_vec<dim>(c.box.lower), hi) < 0.)
-            return true;
-        }
+        if (container_box_distance<dim>(x, c) < 0.)
+          return true;
       for (unsigned int s = 0; s < surfaces_.size(); ++s)
         if (settings_.surfaces[s].fluid_inside && surfaces_[s]->inside(x))
           return true;
@@ -224,12 +231,7 @@ namespace sphcast
     {
       double d = std::numeric_limits<double>::max();
       for (const auto &c : settings_.containers)
-        {
-          Vec<dim> hi = to_vec<dim>(c.box.upper);
-          if (c.open_top)
-            hi[dim - 1] = std::numeric_limits<double>::max() / 4;
-          d = std::min(d, -box_distance<dim>(x, to_vec<dim>(c.box.lower), hi));
-        }
+        d = std::min(d, -container_box_distance<dim>(x, c));
       for (const auto &b : settings_.solid_boxes)
         d = std::min(
           d, box_distance<dim>(x, to_vec<dim>(b.lower), to_vec<dim>(b.upper)));
