@@ -6,6 +6,7 @@
 #include "heat_parameters.h"
 #include "sph_parameters.h"
 
+#include <limits>
 #include <sphcast/common/input_error.h>
 
 namespace sphcast
@@ -81,7 +82,15 @@ namespace sphcast
     if (coupler)
       coupler->step(until);
     else
-      sim->step();
+      {
+        // An implicit heat step at rest may be long: the run's last one
+        // ends at its end time.
+        if (heat)
+          heat->set_step_limit(until > sim->time() ?
+                                 until - sim->time() :
+                                 std::numeric_limits<double>::infinity());
+        sim->step();
+      }
   }
 
 

@@ -83,6 +83,23 @@ namespace sphcast
                       Double(1e-6, 0.5),
                       "C in the thermal step limit dt <= C h^2/alpha [-] "
                       "(explicit conduction is unstable above about 0.17).");
+    prm.declare_entry("Integration at rest",
+                      "Auto",
+                      Selection("Auto|Implicit|Explicit"),
+                      "Time integration of the enthalpy while the melt rests "
+                      "(past Flow/End time, or without flow): Implicit, "
+                      "backward Euler at a step chosen by its error "
+                      "estimate (energy conserved to round-off); Explicit, "
+                      "Euler at the step limit C h^2/alpha; Auto, implicit "
+                      "once a flowing melt has come to rest, explicit in a "
+                      "scene without flow.");
+    prm.declare_entry("Implicit tolerance",
+                      "7.5e-4",
+                      Double(1e-7, 0.1),
+                      "Implicit integration: local error allowed per step, "
+                      "a particle's enthalpy error over its c_p as a share "
+                      "of the scene's temperature span at the first "
+                      "implicit step [-].");
     prm.enter_subsection("Thermal wall");
     prm.declare_entry("Type",
                       "FixedTemperature",
@@ -278,7 +295,13 @@ namespace sphcast
       s.melt.specific_heat = cp;
     if (mu.valid())
       s.melt.viscosity = mu;
-    s.time_step_factor = prm.get_double("Time step factor");
+    s.time_step_factor            = prm.get_double("Time step factor");
+    const std::string integration = prm.get("Integration at rest");
+    s.integration_at_rest =
+      integration == "Explicit" ? sph::ThermalIntegration::explicit_euler :
+      integration == "Implicit" ? sph::ThermalIntegration::implicit_euler :
+                                  sph::ThermalIntegration::automatic;
+    s.implicit_tolerance = prm.get_double("Implicit tolerance");
     prm.enter_subsection("Thermal wall");
     const std::string type = prm.get("Type");
     s.wall.type =

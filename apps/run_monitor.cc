@@ -703,6 +703,19 @@ namespace sphcast
         {"last_error_estimate", coupler->last_error_estimate()},
         {"last_stiffness", coupler->last_stiffness()},
         {"delta_T_K", coupler->reference_temperature_difference()}};
+    if (const auto heat = problem.heat_module();
+        heat && heat->implicit_at_rest())
+      {
+        const auto &c            = heat->solver().implicit_step_control();
+        s["thermal_integration"] = {
+          {"at_rest", std::string("implicit")},
+          {"implicit_steps", c.n_steps()},
+          {"newton_iterations", c.n_newton_iterations()},
+          {"krylov_iterations", c.n_linear_iterations()},
+          {"unconverged_steps", c.n_unconverged_steps()},
+          {"tolerance_K", c.tolerance()},
+          {"last_error_estimate_K", c.last_error()}};
+      }
     if (coupler && coupler->n_implicit_steps() > 0)
       {
         const unsigned n         = coupler->ledger().n_steps();

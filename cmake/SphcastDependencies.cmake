@@ -26,6 +26,20 @@ endforeach()
 
 find_program(SPHCAST_MPIEXEC NAMES mpirun mpiexec)
 
+# The implicit heat step solves its Newton systems with SUNDIALS' GMRES on
+# a serial vector (libsundials-dev, which libdeal.ii-dev brings). Found by
+# name: the deal.II-free SPH library links these three, not deal.II.
+find_path(SPHCAST_SUNDIALS_INCLUDE_DIR sunlinsol/sunlinsol_spgmr.h)
+find_library(SPHCAST_SUNDIALS_SPGMR sundials_sunlinsolspgmr)
+find_library(SPHCAST_SUNDIALS_NVECSERIAL sundials_nvecserial)
+find_library(SPHCAST_SUNDIALS_GENERIC sundials_generic)
+if(NOT SPHCAST_SUNDIALS_INCLUDE_DIR OR NOT SPHCAST_SUNDIALS_SPGMR OR
+   NOT SPHCAST_SUNDIALS_NVECSERIAL OR NOT SPHCAST_SUNDIALS_GENERIC)
+  message(FATAL_ERROR "sphcast needs SUNDIALS' GMRES and serial vector (Debian: apt-get install libsundials-dev, which libdeal.ii-dev brings).")
+endif()
+set(SPHCAST_SUNDIALS_LIBRARIES ${SPHCAST_SUNDIALS_SPGMR}
+  ${SPHCAST_SUNDIALS_NVECSERIAL} ${SPHCAST_SUNDIALS_GENERIC})
+
 # Checkpoints are HDF5 files written with the C API. deal.II links the MPI
 # build of HDF5; find the same one by name rather than through deal.II's
 # include path, so that the dependency is visible and checked.

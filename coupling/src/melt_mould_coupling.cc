@@ -170,6 +170,9 @@ namespace sphcast
       exchange_module->set_heat_transfer_coefficient(
         settings.heat_transfer_coefficient);
       sim.add_module(exchange_module);
+      // The implicit heat step at rest sees the exchange at every Newton
+      // iterate.
+      thermal->add_implicit_term(exchange_module.get());
 
       heat_by_point.assign(points.size(), 0.);
       const std::vector<double> T_samples = mould.sample_temperatures();
@@ -258,6 +261,14 @@ namespace sphcast
     }
 
     template <int dim>
+    bool
+    MeltMouldCoupling<dim>::chooses_length() const
+    {
+      return settings.sph_steps_per_coupling_step == 0 &&
+             thermal->implicit_at_rest() && !melt_flows();
+    }
+
+    template <int dim>
     double
     MeltMouldCoupling<dim>::step(const double until)
     {
@@ -283,13 +294,32 @@ namespace sphcast
       // out stiff (sigma > 1: the first step, or one longer than the last
       // measured stiffness allowed for) is redone, implicitly if even one
       // SPH step is stiff; the snapshot is taken where that can happen.
+      //
+      // At rest with the implicit heat step a coupling step is one SPH
+      // step whose length the control chooses (step_length_limit), K = 1.
+      const bool by_length = chooses_length();
+      if (by_length)
+        {
+          current_sub_steps = 1;
+          // The run's last step ends at its end time.
+          thermal->set_step_limit(
+            step_until > sim.time() ?
+              std::min(step_length_limit, step_until - sim.time()) :
+              step_length_limit);
+        }
+      else
+        thermal->set_step_limit(std::numeric_limits<double>::infinity());
+      const double planned_ratio =
+        by_length && last_step_length > 0. ?
+          std::min(step_length_limit,
+                   thermal->planned_implicit_step(sim.particles())) /
+            last_step_length :
+          double(current_sub_steps) / double(std::max(1u, last_steps_taken));
       const bool automatic = settings.scheme == CouplingScheme::automatic;
       const bool may_redo  = adaptive && melt_flows();
       const bool may_turn_stiff =
         automatic && adaptive && !current_implicit &&
-        (last_change.empty() ||
-         last_sigma * current_sub_steps / std::max(1u, last_steps_taken) >=
-           0.5);
+        (last_change.empty() || last_sigma * planned_ratio >= 0.5);
       StateArchive start;
       if (current_implicit || may_redo || may_turn_stiff)
         save_snapshot(start);
@@ -299,20 +329,22 @@ namespace sphcast
           const bool implicit         = current_implicit;
           dt                          = advance_scheme(implicit,
                               current_sub_steps,
-                              adaptive && !implicit ? predicted_midpoint(T) : T,
+                              adaptive && !implicit ?
+                                                         predicted_midpoint(T, planned_ratio) :
+                                                         T,
                               k,
                               start);
           const unsigned int  n_taken = last_pass_steps;
           std::vector<double> wall_change;
           std::vector<double> change =
             assess_step(T, T_wall, dt, implicit, n_taken, wall_change);
-          choose_next_step(n_taken, implicit);
+          choose_next_step(n_taken, implicit, dt);
           const bool too_inaccurate =
             may_redo && last_error > 4. * settings.interface_tolerance &&
             n_taken > 1;
-          const bool turned_stiff = (may_turn_stiff || may_redo) && automatic &&
-                                    !implicit && last_sigma > 1. &&
-                                    (n_taken > 1 || current_implicit);
+          const bool turned_stiff =
+            (may_turn_stiff || may_redo) && automatic && !implicit &&
+            last_sigma > 1. && (n_taken > 1 || current_implicit || by_length);
           if (!((too_inaccurate || turned_stiff) && attempt < 8))
             {
               last_change      = std::move(change);
@@ -327,9 +359,14 @@ namespace sphcast
           // coupling's own state, the step control's included).
           const unsigned int K_redo        = current_sub_steps;
           const bool         implicit_redo = current_implicit;
+          const double       length_redo   = step_length_limit;
           load_snapshot(start);
           current_sub_steps = K_redo;
           current_implicit  = implicit_redo;
+          step_length_limit = length_redo;
+          thermal->set_step_limit(by_length ?
+                                    step_length_limit :
+                                    std::numeric_limits<double>::infinity());
           ++rejected_steps;
         }
       return dt;
@@ -337,8 +374,8 @@ namespace sphcast
 
     template <int dim>
     std::vector<double>
-    MeltMouldCoupling<dim>::predicted_midpoint(
-      const std::vector<double> &T) const
+    MeltMouldCoupling<dim>::predicted_midpoint(const std::vector<double> &T,
+                                               const double planned_ratio) const
     {
       // The staggered scheme's melt sees one temperature for the whole
       // step; the start's lags the mould by half the step's change, and
@@ -350,8 +387,7 @@ namespace sphcast
       // with what the melt saw, so the ledger is exact as before.
       if (last_change.size() != T.size() || last_steps_taken == 0)
         return T;
-      const double ratio =
-        0.5 * double(current_sub_steps) / double(last_steps_taken);
+      const double        ratio = 0.5 * planned_ratio;
       std::vector<double> T_mid(T);
       for (std::size_t s = 0; s < T.size(); ++s)
         T_mid[s] += ratio * last_change[s];
@@ -565,7 +601,8 @@ namespace sphcast
     template <int dim>
     void
     MeltMouldCoupling<dim>::choose_next_step(const unsigned int n_taken,
-                                             const bool         implicit)
+                                             const bool         implicit,
+                                             const double       dt)
     {
       if (settings.sph_steps_per_coupling_step > 0)
         current_sub_steps = settings.sph_steps_per_coupling_step;
@@ -586,6 +623,11 @@ namespace sphcast
           current_sub_steps = static_cast<unsigned int>(
             std::min<double>(settings.max_sph_steps_per_coupling_step,
                              std::max(1., std::round(K))));
+          // One implicit heat step per coupling step: the same rule sets
+          // its length (none while nothing is exchanged: the heat's own).
+          step_length_limit = !last_step_exchanged || !(dt > 0.) ?
+                                std::numeric_limits<double>::infinity() :
+                                dt * std::min(2., std::max(0.2, factor));
         }
       if (settings.scheme != CouplingScheme::automatic)
         {
@@ -612,6 +654,8 @@ namespace sphcast
         current_implicit = false;
       else
         current_implicit = implicit;
+      if (!fixed && !current_implicit && last_sigma > 0.)
+        step_length_limit = std::min(step_length_limit, dt / last_sigma);
       if (!fixed && !current_implicit && last_sigma > 0.)
         current_sub_steps = std::max(1u,
                                      std::min(current_sub_steps,
@@ -662,6 +706,7 @@ namespace sphcast
                   {delta_T_ref, last_step_length, last_error, last_sigma});
       a.put_reals("coupling/last_change", last_change);
       a.put_reals("coupling/last_wall_change", last_wall_change);
+      a.put_real("coupling/step_length_limit", step_length_limit);
     }
 
     template <int dim>
@@ -698,6 +743,9 @@ namespace sphcast
       last_sigma                = control_reals.at(3);
       last_change               = a.reals("coupling/last_change");
       last_wall_change          = a.reals("coupling/last_wall_change");
+      step_length_limit         = a.contains("coupling/step_length_limit") ?
+                                    a.real("coupling/step_length_limit") :
+                                    std::numeric_limits<double>::infinity();
     }
 
     template <int dim>

@@ -211,8 +211,13 @@ namespace sphcast
               V_i, V_wall, K, p.temperature[i], p.temperature[j], r, F, eta2);
             q[i] += Q;
             q[j] -= Q;
-            // The pair's heat rate per kelvin of T_i - T_w (> 0).
-            g[j] += sph::pair_heat_rate(V_i, V_wall, K, 0., 1., r, F, eta2);
+            // The pair's heat rate per kelvin of T_i - T_w (> 0), on both
+            // sides: the wall's for the step control, the melt's for the
+            // implicit heat step's Jacobian.
+            const double G =
+              sph::pair_heat_rate(V_i, V_wall, K, 0., 1., r, F, eta2);
+            g[j] += G;
+            g[i] += G;
           }
       }
       if (n_team > 1)
@@ -234,6 +239,18 @@ namespace sphcast
               p.enthalpy_rate[i] += rate[i] / p.mass[i];
           }
       last_rate = total;
+    }
+
+    template <int dim>
+    void
+    MouldWallExchange<dim>::add_implicit_heat(sph::StepContext<dim> &ctx,
+                                              std::vector<double>   &diagonal)
+    {
+      compute_rates(ctx);
+      const sph::Particles<dim> &p = ctx.particles;
+      for (std::size_t i = 0; i < p.n_particles(); ++i)
+        if (conductance[i] != 0. && !is_mould_wall(p, i))
+          diagonal[i] += conductance[i];
     }
 
     template <int dim>

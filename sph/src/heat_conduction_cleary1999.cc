@@ -468,6 +468,83 @@ namespace sphcast
 
 
 
+    template <int dim>
+    void
+    HeatConductionCleary1999<dim>::conductance_graph(
+      const Particles<dim>           &particles,
+      const CellList<dim>            &cells,
+      const std::vector<ThermalRole> &role,
+      const std::vector<double>      &conductivity,
+      const std::vector<double>      &wall_htc,
+      ConductanceGraph               &graph) const
+    {
+      const auto with_kernel = [&](const auto &w) {
+        const std::size_t n      = particles.n_particles();
+        const double      radius = w.support_radius();
+        const double      eta2   = 0.01 * h * h;
+        constexpr double  inf    = std::numeric_limits<double>::infinity();
+        const auto       &x      = particles.position;
+        const auto       &mat    = particles.material;
+        graph.row_start.assign(n + 1, 0);
+        graph.column.clear();
+        graph.value.clear();
+        graph.diagonal.assign(n, 0.);
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            graph.row_start[i] = graph.column.size();
+            if (role[i] != ThermalRole::active)
+              continue;
+            const double V_i = particles.mass[i] / particles.density[i];
+            const double k_i = conductivity[i];
+            double       d   = 0.;
+            cells.for_each_neighbour(
+              i,
+              x,
+              radius,
+              [&](const std::size_t j, const Vec<dim> &, const double r) {
+                const ThermalRole role_j = role[j];
+                if (role_j == ThermalRole::adiabatic ||
+                    role_j == ThermalRole::coupled_wall || r == 0.)
+                  return;
+                const double V_j = particles.mass[j] / particles.density[j];
+                const double r2  = r * r;
+                const double wij =
+                  -(V_i * V_j) * w.gradient_factor(r) * r2 / (r2 + eta2);
+                if (role_j == ThermalRole::active)
+                  {
+                    if (mat[j] == mat[i])
+                      {
+                        d += 2. * wij * k_i;
+                        graph.column.push_back(static_cast<std::uint32_t>(j));
+                        graph.value.push_back(-2. * wij * conductivity[j]);
+                      }
+                    else
+                      {
+                        const double K =
+                          pair_conductance_cleary1999(k_i, conductivity[j]);
+                        d += wij * K;
+                        graph.column.push_back(static_cast<std::uint32_t>(j));
+                        graph.value.push_back(-wij * K);
+                      }
+                  }
+                else if (role_j == ThermalRole::fixed_wall)
+                  d += wij * series_pair_conductance(k_i, inf, inf, 0.);
+                else if (role_j == ThermalRole::htc_wall)
+                  d += wij *
+                       series_pair_conductance(k_i, inf, wall_htc[mat[j]], r);
+              });
+            graph.diagonal[i] = d;
+          }
+        graph.row_start[n] = graph.column.size();
+      };
+      if (kernel == ThermalKernel::cubic_spline_monaghan1992)
+        with_kernel(CubicSplineKernel<dim>(h));
+      else
+        with_kernel(WendlandC2Kernel<dim>(h));
+    }
+
+
+
     template class HeatConductionCleary1999<2>;
     template class HeatConductionCleary1999<3>;
   } // namespace sph

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <sphcast/sph/heat/heat_physics_module.h>
 #include <sphcast/sph/scene_settings.h>
 #include <stdexcept>
@@ -33,6 +34,7 @@ namespace sphcast
       thermal =
         std::make_unique<ThermalSolver<dim>>(heat_settings, ctx.h, kernel);
       thermal->set_n_threads(ctx.settings.n_threads);
+      scene_flows = ctx.settings.flow_enabled;
       thermal->initialise(ctx.particles);
       cache_energy(ctx.particles);
       update_viscosity(ctx.particles);
@@ -44,7 +46,19 @@ namespace sphcast
     double
     HeatPhysicsModule<dim>::max_time_step(const StepContext<dim> &ctx) const
     {
+      if (implicit_at(ctx))
+        return std::min(thermal->implicit_time_step(ctx.particles), step_limit);
       return thermal->time_step_limit(ctx.particles);
+    }
+
+    template <int dim>
+    bool
+    HeatPhysicsModule<dim>::implicit_at(const StepContext<dim> &ctx) const
+    {
+      const SceneSettings &s     = ctx.settings;
+      const bool           flows = s.flow_enabled && (!(s.flow_end_time > 0.) ||
+                                            ctx.time < s.flow_end_time);
+      return !flows && implicit_at_rest();
     }
 
 
@@ -53,6 +67,22 @@ namespace sphcast
     void
     HeatPhysicsModule<dim>::compute_rates(StepContext<dim> &ctx)
     {
+      if (implicit_at(ctx))
+        {
+          // The step's end state first, with the other modules' heat
+          // terms; then the rates there, which those modules add to again
+          // in their own compute_rates().
+          typename ThermalSolver<dim>::ImplicitTerms extra;
+          if (!implicit_terms.empty())
+            extra = [&](Particles<dim> &, std::vector<double> &diagonal) {
+              for (ImplicitHeatTerm<dim> *term : implicit_terms)
+                term->add_implicit_heat(ctx, diagonal);
+            };
+          thermal->solve_implicit(ctx.particles,
+                                  ctx.cells,
+                                  ctx.time_step,
+                                  extra);
+        }
       thermal->compute_rates(ctx.particles, ctx.cells);
     }
 

@@ -56,6 +56,7 @@ namespace sphcast
       , wall_types(n_material_indices, settings.wall.type)
       , wall_htc(n_material_indices, settings.wall.heat_transfer_coefficient)
       , outputs(feeding_end_temperature(settings))
+      , step_control(settings.implicit_tolerance)
     {
       if (!(settings.time_step_factor > 0.))
         throw std::invalid_argument(
@@ -318,9 +319,14 @@ namespace sphcast
         {
           if (roles[i] != ThermalRole::active)
             continue;
-          const EnthalpyModel &m     = model(particles, i);
-          const double         T_old = particles.temperature[i];
-          const double         f_old = sol ? particles.solid_fraction[i] : 0.;
+          const EnthalpyModel &m = model(particles, i);
+          // After solve_implicit() the arrays hold the step's solution; the
+          // outputs need the state the step started from.
+          const double T_old =
+            implicit_pending ? start_temperature[i] : particles.temperature[i];
+          const double f_old = !sol             ? 0. :
+                               implicit_pending ? start_solid_fraction[i] :
+                                                  particles.solid_fraction[i];
           particles.enthalpy[i] += dt * particles.enthalpy_rate[i];
           const ThermalState s     = m.state(particles.enthalpy[i]);
           particles.temperature[i] = s.temperature;
@@ -353,6 +359,7 @@ namespace sphcast
 
       energy.content = content(particles);
       current_time += dt;
+      record_step_error(particles, dt);
       if (track)
         outputs.record_solid_fraction(current_time,
                                       mean_solid_fraction(particles));
@@ -450,6 +457,8 @@ namespace sphcast
       archive.put_integer(prefix + "frozen_count",
                           static_cast<std::int64_t>(frozen_count));
       outputs.save_state(archive, prefix + "casting_outputs/");
+      step_control.save_state(archive, prefix + "implicit_step_control/");
+      archive.put_reals(prefix + "previous_rate", previous_rate);
     }
 
 
@@ -473,6 +482,11 @@ namespace sphcast
       frozen_count =
         static_cast<std::size_t>(archive.integer(prefix + "frozen_count"));
       outputs.load_state(archive, prefix + "casting_outputs/");
+      step_control.load_state(archive, prefix + "implicit_step_control/");
+      previous_rate.clear();
+      if (archive.contains(prefix + "previous_rate"))
+        previous_rate = archive.reals(prefix + "previous_rate");
+      implicit_pending = false;
     }
 
 

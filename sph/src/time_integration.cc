@@ -19,7 +19,13 @@ namespace sphcast
     double
     Simulation<dim>::Implementation::stable_time_step()
     {
-      double dt = s.max_time_step > 0. ? s.max_time_step : inf;
+      const StepContext<dim> ctx = context();
+      // A module that chooses its own step (the implicit heat at rest)
+      // is bounded by its error control, not by the flow's largest step.
+      bool own_step = false;
+      for (const auto &m : modules)
+        own_step = own_step || m->controls_time_step(ctx);
+      double dt = s.max_time_step > 0. && !own_step ? s.max_time_step : inf;
       if (flow_active())
         {
           double            v2 = 0., a2 = 0.;
@@ -72,7 +78,6 @@ namespace sphcast
                 dt = std::min(dt, s.cfl_viscous * h * h / (nu_max * stiffness));
             }
         }
-      const StepContext<dim> ctx = context();
       for (const auto &m : modules)
         dt = std::min(dt, m->max_time_step(ctx));
       if (!(dt < inf))

@@ -69,55 +69,85 @@ TEST(SolidificationStefan, OnePhaseErrorFallsWithResolution)
 
 
 
+namespace
+{
+  /// The two-phase Neumann case with @p integration; returns the steps.
+  unsigned int
+  check_neumann(const ThermalIntegration integration)
+  {
+    // k_s = 100, k_l = 50 W/mK, liquid 50 K superheated, wall 100 K below
+    // T_m, St = 1. Semi-infinite: the far end is held at T0, far beyond the
+    // thermal layer of the liquid.
+    const double k_s = 100., k_l = 50., T_w = T_m - 100., T0 = T_m + 50.;
+    const double L = 1e5, l = 0.2;
+    const double alpha_s = k_s / (rho * c), alpha_l = k_l / (rho * c);
+    const double lambda =
+      neumann_lambda(k_s, k_l, alpha_s, alpha_l, c, L, T0, T_m, T_w);
+    Strip<2> strip(l, 80, rho);
+    for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
+      if (strip.particles.position[i][0] > l)
+        strip.particles.material[i] = 3;
+    ThermalSolver<2> solver(stefan_settings(L, T_w, T0, k_s, k_l), strip.h);
+    solver.set_wall_type(3, ThermalWallType::fixed_temperature, 0.);
+    solver.initialise(strip.particles);
+    for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
+      if (strip.particles.material[i] == 3)
+        solver.set_temperature(strip.particles, i, T0);
+    solver.restart_ledger(strip.particles);
+
+    const double       s_exact = 0.04;
+    const double       t       = std::pow(s_exact / (2. * lambda), 2) / alpha_s;
+    const unsigned int steps =
+      run_to(solver, strip.particles, strip.cells, t, {}, integration);
+    const double s_sph = solid_thickness(strip, 8);
+
+    const double nu  = std::sqrt(alpha_s / alpha_l);
+    double       e_T = 0.;
+    for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
+      if (strip.particles.kind[i] == ParticleKind::fluid)
+        {
+          const double x = strip.particles.position[i][0];
+          const double T_exact =
+            x < s_exact ?
+              T_w + (T_m - T_w) * std::erf(x / (2. * std::sqrt(alpha_s * t))) /
+                      std::erf(lambda) :
+              T0 - (T0 - T_m) * std::erfc(x / (2. * std::sqrt(alpha_l * t))) /
+                     std::erfc(lambda * nu);
+          e_T =
+            std::max(e_T, std::abs(strip.particles.temperature[i] - T_exact));
+        }
+    std::printf("Neumann lambda=%.6f: front %.5f m vs %.5f m (error %.4f), "
+                "max |T error| %.3f K of %.0f K\n",
+                lambda,
+                s_sph,
+                s_exact,
+                s_sph / s_exact - 1.,
+                e_T,
+                T0 - T_w);
+    EXPECT_NEAR(s_sph / s_exact, 1., 0.03);
+    EXPECT_LT(e_T / (T0 - T_w), 0.03);
+    return steps;
+  }
+} // namespace
+
+
+
 TEST(SolidificationNeumann, TwoPhaseFrontAndTemperatures)
 {
-  // k_s = 100, k_l = 50 W/mK, liquid 50 K superheated, wall 100 K below
-  // T_m, St = 1. Semi-infinite: the far end is held at T0, far beyond the
-  // thermal layer of the liquid.
-  const double k_s = 100., k_l = 50., T_w = T_m - 100., T0 = T_m + 50.;
-  const double L = 1e5, l = 0.2;
-  const double alpha_s = k_s / (rho * c), alpha_l = k_l / (rho * c);
-  const double lambda =
-    neumann_lambda(k_s, k_l, alpha_s, alpha_l, c, L, T0, T_m, T_w);
-  Strip<2> strip(l, 80, rho);
-  for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
-    if (strip.particles.position[i][0] > l)
-      strip.particles.material[i] = 3;
-  ThermalSolver<2> solver(stefan_settings(L, T_w, T0, k_s, k_l), strip.h);
-  solver.set_wall_type(3, ThermalWallType::fixed_temperature, 0.);
-  solver.initialise(strip.particles);
-  for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
-    if (strip.particles.material[i] == 3)
-      solver.set_temperature(strip.particles, i, T0);
-  solver.restart_ledger(strip.particles);
+  check_neumann(ThermalIntegration::explicit_euler);
+}
 
-  const double s_exact = 0.04;
-  const double t       = std::pow(s_exact / (2. * lambda), 2) / alpha_s;
-  run_to(solver, strip.particles, strip.cells, t);
-  const double s_sph = solid_thickness(strip, 8);
 
-  const double nu  = std::sqrt(alpha_s / alpha_l);
-  double       e_T = 0.;
-  for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
-    if (strip.particles.kind[i] == ParticleKind::fluid)
-      {
-        const double x = strip.particles.position[i][0];
-        const double T_exact =
-          x < s_exact ?
-            T_w + (T_m - T_w) * std::erf(x / (2. * std::sqrt(alpha_s * t))) /
-                    std::erf(lambda) :
-            T0 - (T0 - T_m) * std::erfc(x / (2. * std::sqrt(alpha_l * t))) /
-                   std::erfc(lambda * nu);
-        e_T = std::max(e_T, std::abs(strip.particles.temperature[i] - T_exact));
-      }
-  std::printf("Neumann lambda=%.6f: front %.5f m vs %.5f m (error %.4f), "
-              "max |T error| %.3f K of %.0f K\n",
-              lambda,
-              s_sph,
-              s_exact,
-              s_sph / s_exact - 1.,
-              e_T,
-              T0 - T_w);
-  EXPECT_NEAR(s_sph / s_exact, 1., 0.03);
-  EXPECT_LT(e_T / (T0 - T_w), 0.03);
+
+TEST(SolidificationNeumann, TwoPhaseImplicitAtTheSameTolerancesInFewerSteps)
+{
+  // The same case, backward Euler at the default tolerance.
+  const unsigned int n_implicit =
+    check_neumann(ThermalIntegration::implicit_euler);
+  const unsigned int n_explicit =
+    check_neumann(ThermalIntegration::explicit_euler);
+  std::printf("Neumann: %u implicit steps, %u explicit\n",
+              n_implicit,
+              n_explicit);
+  EXPECT_LT(n_implicit * 3, n_explicit);
 }

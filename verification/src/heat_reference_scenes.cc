@@ -35,7 +35,10 @@ namespace sphcast
       }
 
       std::pair<double, double>
-      slab_error(const unsigned int n, const double fo, SceneCost *cost)
+      slab_error(const unsigned int       n,
+                 const double             fo,
+                 SceneCost               *cost,
+                 const ThermalIntegration integration)
       {
         const double       T0 = 400., T_w = 300., l = 0.1;
         Strip<2>           strip(l, n, 2500.);
@@ -43,8 +46,12 @@ namespace sphcast
         ThermalSolver<2>   solver(s, strip.h);
         solver.initialise(strip.particles);
         const double       alpha = 100. / (2500. * 1000.);
-        const unsigned int steps =
-          run_to(solver, strip.particles, strip.cells, fo * l * l / alpha);
+        const unsigned int steps = run_to(solver,
+                                          strip.particles,
+                                          strip.cells,
+                                          fo * l * l / alpha,
+                                          {},
+                                          integration);
         if (cost)
           *cost = {strip.particles.n_particles(), steps};
         double       e_max = 0., e2 = 0.;
@@ -142,7 +149,10 @@ namespace sphcast
       }
 
       std::pair<double, double>
-      stefan_error(const double St, const unsigned int n, SceneCost *cost)
+      stefan_error(const double             St,
+                   const unsigned int       n,
+                   SceneCost               *cost,
+                   const ThermalIntegration integration)
       {
         const double rho = pure_density, c = pure_specific_heat,
                      T_m = pure_melting_point;
@@ -165,7 +175,8 @@ namespace sphcast
           {
             const double s_exact = fractions[q] * l;
             const double t       = std::pow(s_exact / (2. * lambda), 2) / alpha;
-            steps += run_to(solver, strip.particles, strip.cells, t);
+            steps +=
+              run_to(solver, strip.particles, strip.cells, t, {}, integration);
             errors[q] = solid_thickness(strip, 8) / s_exact - 1.;
           }
         if (cost)
@@ -174,7 +185,8 @@ namespace sphcast
       }
 
       ChillFigures
-      copper_chill_against_a356(const double t_end)
+      copper_chill_against_a356(const double             t_end,
+                                const ThermalIntegration integration)
       {
         const double L = 0.04;
         Strip<2>     strip(L, 40, 2400., 8, 3, 0.5 * L, 8900.);
@@ -192,16 +204,22 @@ namespace sphcast
         ChillFigures f;
         f.T_lo    = 1e300;
         f.T_hi    = -1e300;
-        f.n_steps = run_to(solver, p, strip.cells, t_end, [&]() {
-          for (std::size_t i = 0; i < p.n_particles(); ++i)
-            if (p.kind[i] != ParticleKind::wall)
-              {
-                f.T_lo = std::min(f.T_lo, p.temperature[i]);
-                f.T_hi = std::max(f.T_hi, p.temperature[i]);
-              }
-        });
-        f.sane = sane(p);
-        f.ledger  = solver.ledger().relative_imbalance();
+        f.n_steps = run_to(
+          solver,
+          p,
+          strip.cells,
+          t_end,
+          [&]() {
+            for (std::size_t i = 0; i < p.n_particles(); ++i)
+              if (p.kind[i] != ParticleKind::wall)
+                {
+                  f.T_lo = std::min(f.T_lo, p.temperature[i]);
+                  f.T_hi = std::max(f.T_hi, p.temperature[i]);
+                }
+          },
+          integration);
+        f.sane   = sane(p);
+        f.ledger = solver.ledger().relative_imbalance();
         for (std::size_t i = 0; i < p.n_particles(); ++i)
           if (p.material[i] == 0 && p.position[i][0] > 0.5 * L - strip.dp)
             f.f_near = std::max(f.f_near, p.solid_fraction[i]);

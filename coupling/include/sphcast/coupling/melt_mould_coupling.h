@@ -403,11 +403,19 @@ namespace sphcast
       /// coupling step [K], and the heat each got in the last pass [J].
       std::vector<double> last_wall_change, last_point_heat;
       double              last_step_length = 0.;
-      unsigned int        last_steps_taken = 0;
-      double              last_error       = 0.;
-      double              last_sigma       = 0.;
-      unsigned long       implicit_steps   = 0;
-      unsigned long       rejected_steps   = 0;
+      /// At rest with the implicit heat step: each coupling step is one
+      /// SPH step, and the error control chooses its length instead of K
+      /// [s] (+inf: the heat's own step).
+      double step_length_limit = std::numeric_limits<double>::infinity();
+      /// Whether the coupling step starting now is one implicit heat step
+      /// of a length the error control chooses.
+      bool
+                    chooses_length() const;
+      unsigned int  last_steps_taken = 0;
+      double        last_error       = 0.;
+      double        last_sigma       = 0.;
+      unsigned long implicit_steps   = 0;
+      unsigned long rejected_steps   = 0;
 
       // --- implicit scheme ---
       unsigned int  last_iteration_count      = 0;
@@ -461,7 +469,8 @@ namespace sphcast
       /// the step's start moved to the step's midpoint by the last step's
       /// change.
       std::vector<double>
-      predicted_midpoint(const std::vector<double> &T) const;
+      predicted_midpoint(const std::vector<double> &T,
+                         double                     planned_ratio) const;
       /// Whether the melt flows now (new melt–mould contacts can appear).
       bool
       melt_flows() const;
@@ -480,10 +489,10 @@ namespace sphcast
                   bool                       implicit,
                   unsigned int               n_taken,
                   std::vector<double>       &wall_change);
-      /// K and scheme of the next step from the assessed one (@p n_taken
-      /// SPH steps, implicit or not).
+      /// K (or the length) and scheme of the next step from the assessed
+      /// one (@p n_taken SPH steps over @p dt [s], implicit or not).
       void
-      choose_next_step(unsigned int n_taken, bool implicit);
+      choose_next_step(unsigned int n_taken, bool implicit, double dt);
       /// Whether any melt exchanged heat with the mould in the step last
       /// assessed.
       bool last_step_exchanged = false;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <sphcast/sph/heat/heat_physics_module.h>
+#include <sphcast/sph/heat/implicit_heat_term.h>
 #include <sphcast/sph/physics_module.h>
 #include <sphcast/sph/scene_settings.h>
 #include <vector>
@@ -40,7 +41,8 @@ namespace sphcast
      * Euler step the thermal solver integrates with.
      */
     template <int dim>
-    class MouldWallExchange : public sph::PhysicsModule<dim>
+    class MouldWallExchange : public sph::PhysicsModule<dim>,
+                              public sph::ImplicitHeatTerm<dim>
     {
     public:
       /**
@@ -63,6 +65,12 @@ namespace sphcast
 
       void
       compute_rates(sph::StepContext<dim> &ctx) override;
+
+      /// compute_rates() at the implicit heat step's iterate, and each melt
+      /// particle's conductance to the mould walls as its diagonal.
+      void
+      add_implicit_heat(sph::StepContext<dim> &ctx,
+                        std::vector<double>   &diagonal) override;
 
       void
       integrate(sph::StepContext<dim> &ctx) override;

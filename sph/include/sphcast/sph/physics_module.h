@@ -90,6 +90,17 @@ namespace sphcast
       }
 
       /**
+       * Whether this term sets the length of the step starting at
+       * ctx.time itself (an implicit scheme with its own error control):
+       * the flow's largest step (SceneSettings::max_time_step) then does
+       * not bound it. The default: no.
+       */
+      virtual bool
+      controls_time_step(const StepContext<dim> &) const
+      {
+        return false;
+      }
+      /**
        * A force of this term: add its acceleration [m/s^2] to
        * `particles.acceleration` of the particles it acts on, on the
        * current positions and (half-kicked) velocities; the cell list is

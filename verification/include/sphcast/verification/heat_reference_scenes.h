@@ -142,13 +142,20 @@ namespace sphcast
              Particles<dim>              &particles,
              const CellList<dim>         &cells,
              const double                 t_end,
-             const std::function<void()> &after_step = {})
+             const std::function<void()> &after_step = {},
+             const ThermalIntegration     integration =
+               ThermalIntegration::explicit_euler)
       {
         unsigned int n_steps = 0;
+        const bool implicit = integration == ThermalIntegration::implicit_euler;
         while (solver.time() < t_end * (1. - 1e-14))
           {
-            const double dt = std::min(solver.time_step_limit(particles),
-                                       t_end - solver.time());
+            const double dt =
+              std::min(implicit ? solver.implicit_time_step(particles) :
+                                  solver.time_step_limit(particles),
+                       t_end - solver.time());
+            if (implicit)
+              solver.solve_implicit(particles, cells, dt);
             solver.advance(particles, cells, dt);
             ++n_steps;
             if (after_step)
@@ -266,7 +273,11 @@ namespace sphcast
        * when given.
        */
       std::pair<double, double>
-      slab_error(unsigned int n, double fo, SceneCost *cost = nullptr);
+      slab_error(
+        unsigned int       n,
+        double             fo,
+        SceneCost         *cost        = nullptr,
+        ThermalIntegration integration = ThermalIntegration::explicit_euler);
 
       /// A pure metal (2500 kg/m^3, 1000 J/(kg K), melting at 933.47 K) with
       /// conductivity @p k_s below and @p k_l above the melting point
@@ -290,7 +301,11 @@ namespace sphcast
        * (signed); fills @p cost when given.
        */
       std::pair<double, double>
-      stefan_error(double St, unsigned int n, SceneCost *cost = nullptr);
+      stefan_error(
+        double             St,
+        unsigned int       n,
+        SceneCost         *cost        = nullptr,
+        ThermalIntegration integration = ThermalIntegration::explicit_euler);
 
       /// Heat settings of the A356 hard cases: library A356 melt at 680 °C
       /// (953.15 K), solidification by @p model, particles frozen at
@@ -322,7 +337,9 @@ namespace sphcast
        * contrast with freezing at the chill face in the first steps.
        */
       ChillFigures
-      copper_chill_against_a356(double t_end = 3.);
+      copper_chill_against_a356(
+        double             t_end       = 3.,
+        ThermalIntegration integration = ThermalIntegration::explicit_euler);
 
       /// Figures of the narrow freezing range (hard case).
       struct FreezingRangeFigures

@@ -1,6 +1,7 @@
 #ifndef sphcast_sph_enthalpy_model_h
 #define sphcast_sph_enthalpy_model_h
 
+#include <array>
 #include <optional>
 #include <sphcast/sph/heat/heat_settings.h>
 #include <sphcast/sph/heat/melt_properties.h>
@@ -91,6 +92,19 @@ namespace sphcast
       /// Temperature and solid fraction at enthalpy @p H [J/kg].
       ThermalState
       state(double H) const;
+
+      /**
+       * The enthalpies [J/kg] where T(H) has a kink (only when
+       * solidifies()): fully solid at the solidus, the top of the plateau
+       * at the solidus (equal to the first without one), liquid at the
+       * liquidus. A Newton iteration on H stops at these rather than
+       * across them, where the slope it used no longer holds.
+       */
+      std::array<double, 3>
+      kinks() const
+      {
+        return {{h_solid_at_solidus, h_above_solidus, h_liquid_at_liquidus}};
+      }
 
       /// Conductivity k [W/(m K)] in @p s (mixture at a plateau).
       double

@@ -160,6 +160,24 @@ namespace sphcast
     };
 
     /**
+     * The derivative of the conduction operator with the conductivities
+     * held, `A_ij = -dQ_i/dT_j` [W/K] (W/(m K) in 2D), over the active
+     * particles, in compressed rows (HeatConductionCleary1999::
+     * conductance_graph()). The Jacobian of an implicit step.
+     */
+    struct ConductanceGraph
+    {
+      /// Row i's entries are [row_start[i], row_start[i + 1]).
+      std::vector<std::size_t> row_start;
+      /// Column (particle index) of each off-diagonal entry.
+      std::vector<std::uint32_t> column;
+      /// -dQ_i/dT_j <= 0 of each off-diagonal entry [W/K].
+      std::vector<double> value;
+      /// -dQ_i/dT_i >= 0, wall partners included [W/K].
+      std::vector<double> diagonal;
+    };
+
+    /**
      * The SPH conduction operator, seed eq. (24) (Cleary & Monaghan 1999),
      * over melt particles, conducting walls and thermal wall particles.
      *
@@ -256,6 +274,24 @@ namespace sphcast
               std::vector<double>               &wall_heat_rate,
               std::vector<Vec<dim>>             &gradient,
               std::vector<CoupledWallPair<dim>> *coupled_pairs = nullptr) const;
+
+      /**
+       * The operator's derivative for an implicit step: @p graph gets
+       * `-dQ_i/dT_j` of compute() with the conductivities held at
+       * @p conductivity, for every active particle i: its active partners
+       * (Kirchhoff pairs `2 w k_j`, pairs of two materials `w K_ij`, with
+       * `w = -V_i V_j F r^2/(r^2 + eta^2)`) and, on the diagonal, its fixed
+       * and htc walls (the htc pairs at d_n = r: an approximation, which
+       * only slows Newton's convergence, not its root). Coupled walls are
+       * not included (their module adds its own diagonal).
+       */
+      void
+      conductance_graph(const Particles<dim>           &particles,
+                        const CellList<dim>            &cells,
+                        const std::vector<ThermalRole> &role,
+                        const std::vector<double>      &conductivity,
+                        const std::vector<double>      &wall_htc,
+                        ConductanceGraph               &graph) const;
 
     private:
       double        h;

@@ -1,8 +1,10 @@
 #ifndef sphcast_sph_heat_physics_module_h
 #define sphcast_sph_heat_physics_module_h
 
+#include <limits>
 #include <memory>
 #include <sphcast/sph/heat/heat_settings.h>
+#include <sphcast/sph/heat/implicit_heat_term.h>
 #include <sphcast/sph/heat/thermal_solver.h>
 #include <sphcast/sph/physics_module.h>
 #include <string>
@@ -18,6 +20,13 @@ namespace sphcast
      * neighbour search. Poured particles get the initial melt temperature;
      * particles removed by an outlet leave the energy ledger as outflow, so
      * that the ledger still closes to round-off.
+     *
+     * While the melt rests (past Flow/End time, or without flow) the
+     * enthalpy is integrated as HeatSettings::integration_at_rest says; by
+     * default implicitly (ThermalSolver::solve_implicit()), at the step of
+     * its error control, which then sets the simulation's step
+     * (controls_time_step()). Heat terms of other modules are seen by the
+     * implicit step once registered (add_implicit_term()).
      */
     template <int dim>
     class HeatPhysicsModule : public PhysicsModule<dim>
@@ -35,11 +44,64 @@ namespace sphcast
       void
       initialise(StepContext<dim> &ctx) override;
 
-      /// 0.1 h^2 / max alpha [s].
+      /**
+       * Explicit: `C h^2 / max alpha` [s]. Implicit (at rest): the error
+       * control's next step, no longer than set_step_limit().
+       */
       double
       max_time_step(const StepContext<dim> &ctx) const override;
 
-      /// dH/dt on the current positions.
+      /// Whether the step starting at ctx.time is implicit (then its length
+      /// is this module's, not the flow's largest step).
+      bool
+      controls_time_step(const StepContext<dim> &ctx) const override
+      {
+        return implicit_at(ctx);
+      }
+
+      /// Whether the melt rests at ctx.time and the settings integrate it
+      /// implicitly there.
+      bool
+      implicit_at(const StepContext<dim> &ctx) const;
+
+      /// Whether the settings integrate a resting melt of this scene
+      /// implicitly (after initialise()).
+      bool
+      implicit_at_rest() const
+      {
+        return heat_settings.integration_at_rest ==
+                 ThermalIntegration::implicit_euler ||
+               (heat_settings.integration_at_rest ==
+                  ThermalIntegration::automatic &&
+                scene_flows);
+      }
+
+      /// Longest implicit step [s] (a coupling's own step control); +inf:
+      /// none.
+      void
+      set_step_limit(const double limit)
+      {
+        step_limit = limit;
+      }
+
+      /// The next implicit step the error control asks for [s], before
+      /// set_step_limit() (the explicit limit before the first one).
+      double
+      planned_implicit_step(const Particles<dim> &particles) const
+      {
+        return thermal->implicit_time_step(particles);
+      }
+
+      /// See @p term's heat in implicit steps (not owned; it must outlive
+      /// the module, and also run as a module after this one).
+      void
+      add_implicit_term(ImplicitHeatTerm<dim> *term)
+      {
+        implicit_terms.push_back(term);
+      }
+
+      /// dH/dt on the current positions; an implicit step first solves for
+      /// the step's end state.
       void
       compute_rates(StepContext<dim> &ctx) override;
 
@@ -82,6 +144,10 @@ namespace sphcast
     private:
       HeatSettings                        heat_settings;
       std::unique_ptr<ThermalSolver<dim>> thermal;
+      double step_limit = std::numeric_limits<double>::infinity();
+      /// Whether the scene has a flow phase (Flow/Enabled).
+      bool                                 scene_flows = false;
+      std::vector<ImplicitHeatTerm<dim> *> implicit_terms;
       /// m H of every particle whose enthalpy evolves, by index, as of the
       /// end of the last step (0 for the others) [J].
       std::vector<double> energy_by_index;

@@ -48,6 +48,31 @@ namespace sphcast
       coupled
     };
 
+    /// How the enthalpy equation is integrated in time while the melt rests
+    /// (past Flow/End time, or in a scene without flow).
+    enum class ThermalIntegration
+    {
+      /// Explicit Euler at the diffusive limit `C h^2/alpha`.
+      explicit_euler,
+      /**
+       * Backward Euler in the enthalpy, Newton on H with T(H), at a step
+       * chosen by an estimate of its local error (ThermalSolver::
+       * solve_implicit(), ImplicitStepControl). The step's heat is
+       * evaluated once more at the converged temperatures and added as in
+       * the explicit scheme, so energy is conserved to round-off whatever
+       * the Newton tolerance.
+       */
+      implicit_euler,
+      /**
+       * Implicit once a flowing melt has come to rest (past Flow/End time);
+       * explicit in a scene that never flows, which starts from a sudden
+       * contact at t = 0 (the coupled half-spaces: their wall temperature's
+       * first 0.1 s, checked at 2 % of Delta T, deviated by 3.7 % with the
+       * implicit step).
+       */
+      automatic
+    };
+
     /// The SPH kernel the conduction sum uses (the flow's kernel).
     enum class ThermalKernel
     {
@@ -129,6 +154,14 @@ namespace sphcast
       SolidificationSettings solidification;
       /// C in the time-step limit `dt <= C h^2/alpha` [-].
       double time_step_factor = 0.1;
+      /// The time integration while the melt rests.
+      ThermalIntegration integration_at_rest = ThermalIntegration::automatic;
+      /**
+       * Implicit integration: the local error allowed per step, a
+       * particle's enthalpy error over its c_p, as a share of the scene's
+       * temperature span at the first implicit step [-].
+       */
+      double implicit_tolerance = 7.5e-4;
     };
   } // namespace sph
 } // namespace sphcast

@@ -2,11 +2,13 @@
 #define sphcast_sph_thermal_solver_h
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <sphcast/common/state_archive.h>
 #include <sphcast/sph/heat/enthalpy_model.h>
 #include <sphcast/sph/heat/heat_conduction_cleary1999.h>
 #include <sphcast/sph/heat/heat_settings.h>
+#include <sphcast/sph/heat/implicit_step_control.h>
 #include <sphcast/sph/heat/thermal_energy_ledger.h>
 #include <sphcast/sph/neighbour_search.h>
 #include <sphcast/sph/particles.h>
@@ -148,6 +150,75 @@ namespace sphcast
       advance(Particles<dim> &particles, const CellList<dim> &cells, double dt);
 
       /**
+       * Heat terms evaluated outside the conduction sum (the melt–mould
+       * exchange) that an implicit step must see: at the particles' current
+       * temperatures, add their heat into `enthalpy_rate` [W/kg] and their
+       * `-dQ_i/dT_i` [W/K] into the vector (indexed like the particles).
+       */
+      using ImplicitTerms =
+        std::function<void(Particles<dim> &, std::vector<double> &)>;
+
+      /// What solve_implicit() did.
+      struct ImplicitSolveReport
+      {
+        /// Newton iterations.
+        unsigned int newton_iterations = 0;
+        /// Krylov (GMRES) iterations summed over the Newton iterations.
+        unsigned int linear_iterations = 0;
+        /// Largest residual left, `|H - H^n - dt dH/dt| / c_p` [K].
+        double residual = 0.;
+        /// Whether the residual met the Newton tolerance.
+        bool converged = false;
+      };
+
+      /**
+       * Backward Euler for the step @p dt [s] from the current state:
+       * Newton on the enthalpies H of the active particles for
+       * `H - H^n = dt dH/dt(T(H))`, with T(H) and the solid fraction from
+       * the enthalpy model (latent heat exactly as in the explicit scheme),
+       * the conduction sum, the walls and @p extra evaluated at the iterate.
+       * The Jacobian holds the conductivities (conductance_graph()) and
+       * dT/dH of each particle; its linear systems are solved by SUNDIALS'
+       * GMRES with a Jacobi preconditioner; a step that raises the
+       * residual is halved (at most four times).
+       *
+       * Leaves the temperatures and solid fractions at the solution and
+       * the enthalpies at H^n: compute_rates() (and the other modules'
+       * terms) then evaluate the heat at the solution and integrate()
+       * adds it, so the step is exactly conservative and books its heat
+       * where the explicit one does. @p cells as for compute_rates().
+       */
+      ImplicitSolveReport
+      solve_implicit(Particles<dim>      &particles,
+                     const CellList<dim> &cells,
+                     double               dt,
+                     const ImplicitTerms &extra = {});
+
+      /**
+       * The next implicit step [s] from its error control: the explicit
+       * limit before the first one.
+       */
+      double
+      implicit_time_step(const Particles<dim> &particles) const
+      {
+        return step_control.next_step(time_step_limit(particles));
+      }
+
+      /// The implicit step control.
+      const ImplicitStepControl &
+      implicit_step_control() const
+      {
+        return step_control;
+      }
+
+      /// The last solve_implicit()'s report.
+      const ImplicitSolveReport &
+      last_implicit_report() const
+      {
+        return implicit_report;
+      }
+
+      /**
        * Largest stable step `C h^2 / max alpha` over the particles whose
        * enthalpy evolves, alpha = k/(rho c_p) [s]; +inf without any.
        */
@@ -277,6 +348,17 @@ namespace sphcast
       std::vector<Vec<dim>>             gradient;
       std::vector<CoupledWallPair<dim>> coupled_pairs;
 
+      // Implicit integration: its step control, the state at the start of
+      // the step being solved (T and f_s for the casting outputs), the
+      // enthalpy rates of the last step (the error estimate) and scratch.
+      ImplicitStepControl step_control;
+      ImplicitSolveReport implicit_report;
+      bool                implicit_pending = false;
+      std::vector<double> start_temperature;
+      std::vector<double> start_solid_fraction;
+      std::vector<double> previous_rate;
+      ConductanceGraph    graph;
+
       /// Whether any material's walls are ThermalWallType::coupled.
       bool
       any_coupled_wall() const
@@ -289,6 +371,12 @@ namespace sphcast
 
       double
       content(const Particles<dim> &particles) const;
+
+      /// After a step of @p dt: the implicit step's error estimate to the
+      /// step control (an explicit step restarts it), and the rates kept
+      /// for the next estimate.
+      void
+      record_step_error(const Particles<dim> &particles, double dt);
     };
   } // namespace sph
 } // namespace sphcast
