@@ -167,6 +167,8 @@ namespace sphcast
       std::string solid_above;
       std::string wall_type    = "Adiabatic";
       double      wall_celsius = 200.;
+      /// Heat/Integration at rest; empty: the default.
+      std::string integration;
       /// Mould materials, boundaries and material boxes (prm text).
       std::string mould_materials;
       std::string mould_boundaries;
@@ -198,6 +200,9 @@ namespace sphcast
           << "  set Specific heat table = 0:" << num(melt.c) << "\n"
           << "  subsection Thermal wall\n    set Type = " << wall_type << "\n"
           << "    set Temperature = " << num(wall_celsius) << "\n  end\n"
+          << (integration.empty() ?
+                std::string() :
+                "  set Integration at rest = " + integration + "\n")
           << "end\n"
           << "subsection Solidification\n  set Enabled = false\nend\n"
           << "subsection Coupling\n";

@@ -208,3 +208,49 @@ TEST(CouplingStepControl, BadSubStepsOrToleranceIsRefused)
     parse_coupling_parameters(prm, "case.prm").sph_steps_per_coupling_step,
     12u);
 }
+
+
+
+// The implicit heat step at rest with the coupled mould (Heat/Integration
+// at rest = Implicit, a scene without flow): A356 at 700 °C on a 10 mm H13
+// block behind h = 2000 W/(m^2 K). The coupling chooses each step's length;
+// the cavity wall follows the explicit run's history within 2 % of Delta T
+// after the first tenth of a second, the ledger closes per step, and the
+// SPH steps are far fewer.
+TEST(CouplingStepControl, ImplicitHeatAtRestFollowsTheExplicitRun)
+{
+  const double end_time = 5.;
+  auto         scene    = [](const std::string &integration) {
+    SlabOnBlock c = slab_on_h13(0.01, 20, 0, "");
+    c.htc         = "2000";
+    c.integration = integration;
+    return c.text("implicit_at_rest");
+  };
+  CoupledScene      implicit("implicit_at_rest", scene("Implicit"));
+  const WallHistory h = run(implicit, end_time);
+  CoupledScene      explicit_run("implicit_at_rest", scene("Explicit"));
+  const WallHistory ref = run(explicit_run, end_time);
+
+  const auto  *heat       = implicit.problem->heat_module().get();
+  const auto  &ctl        = heat->solver().implicit_step_control();
+  const double n_implicit = implicit.simulation->n_steps();
+  const double n_explicit = explicit_run.simulation->n_steps();
+  double       worst      = 0.;
+  for (std::size_t k = 0; k < h.time.size(); ++k)
+    if (h.time[k] >= 0.1)
+      worst =
+        std::max(worst, std::abs(h.temperature[k] - wall_at(ref, h.time[k])));
+  std::printf("implicit at rest: %.0f SPH steps (explicit %.0f), %lu Newton "
+              "iterations, worst wall deviation after 0.1 s %.3f K, ledger "
+              "%.2e\n",
+              n_implicit,
+              n_explicit,
+              ctl.n_newton_iterations(),
+              worst,
+              implicit.coupler->ledger().max_step_relative_error());
+  EXPECT_EQ(ctl.n_steps(), implicit.simulation->n_steps());
+  EXPECT_EQ(ctl.n_unconverged_steps(), 0u);
+  EXPECT_LT(worst / (700. - 200.), 0.02);
+  EXPECT_LT(implicit.coupler->ledger().max_step_relative_error(), 1e-9);
+  EXPECT_LT(n_implicit * 10, n_explicit);
+}
