@@ -179,6 +179,65 @@ namespace sphcast
         return t;
       }
 
+      /**
+       * Explicit against implicit heat integration on the slab (n = 40,
+       * Fo = 0.1) and the one-phase Stefan front (n = 40, St = 0.1 and 1):
+       * error against wall time over the implicit tolerance.
+       */
+      BenchTable
+      heat_integration(const CommandLine &cl)
+      {
+        BenchTable t;
+        t.columns      = sph_columns({"implicit", "tolerance"}, {"error"});
+        t.label_column = "case";
+        const std::vector<double> tolerances =
+          cl.quick ?
+            std::vector<double>{7.5e-3, 7.5e-4} :
+            std::vector<double>{7.5e-3, 2.5e-3, 7.5e-4, 2.5e-4, 7.5e-5};
+        const auto add = [&](const std::string &name,
+                             const bool         implicit,
+                             const double       tol,
+                             const auto        &scene) {
+          reset_peak_memory();
+          SceneCost       cost;
+          const Stopwatch watch;
+          const double    e =
+            scene(implicit ? sph::ThermalIntegration::implicit_euler :
+                             sph::ThermalIntegration::explicit_euler,
+                  implicit ? tol : 7.5e-4, // unused when explicit
+                  &cost);
+          const double wall = watch.seconds();
+          t.rows.push_back(sph_row({implicit ? 1. : 0., implicit ? tol : 0.},
+                                   double(cost.n_particles),
+                                   double(cost.n_steps),
+                                   wall,
+                                   {e}));
+          t.labels.push_back(name);
+        };
+        const auto slab = [](const sph::ThermalIntegration integration,
+                             const double                  tol,
+                             SceneCost                    *cost) {
+          return slab_error(40, 0.1, cost, integration, tol).first;
+        };
+        for (const double St : {0.1, 1.})
+          {
+            const auto stefan = [St](const sph::ThermalIntegration integration,
+                                     const double                  tol,
+                                     SceneCost                    *cost) {
+              return std::abs(
+                stefan_error(St, 40, cost, integration, tol).second);
+            };
+            const std::string name = St < 0.5 ? "stefan_St0.1" : "stefan_St1";
+            add(name, false, 0., stefan);
+            for (const double tol : tolerances)
+              add(name, true, tol, stefan);
+          }
+        add("slab", false, 0., slab);
+        for (const double tol : tolerances)
+          add("slab", true, tol, slab);
+        return t;
+      }
+
       std::vector<std::string>
       coupled_columns(const std::string &step_column)
       {
@@ -559,6 +618,11 @@ namespace sphcast
          "SPH one-phase Stefan (St = 0.1, 1): front error at s = l/2 "
          "against resolution",
          stefan},
+        {"heat_integration",
+         "SPH heat, explicit against implicit (backward Euler) over its "
+         "tolerance: slab (Fo = 0.1) and Stefan front (St = 0.1, 1) errors "
+         "against wall time, n = 40",
+         heat_integration},
         {"coupled_half_spaces",
          "SPH A356 on an FEM H13 die (1 s): surface temperature and flux "
          "errors against resolution (K = 5)",

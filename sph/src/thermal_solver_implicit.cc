@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <nvector/nvector_serial.h>
 #include <sphcast/sph/heat/thermal_solver.h>
 #include <stdexcept>
@@ -183,8 +184,11 @@ namespace sphcast
 
       std::vector<double> H = H0, H_base = H0, H_best = H0, delta(n, 0.),
                           residual(n, 0.), inverse_cp(n, 0.),
-                          external_diagonal(n, 0.);
-      NewtonJacobian J;
+                          external_diagonal(n, 0.), rhs(n, 0.), x(n, 0.);
+      // GMRES wraps rhs, x, inverse_cp and J's arrays, which keep their
+      // storage from here on: one set-up per step, not per iteration.
+      std::unique_ptr<Gmres> gmres;
+      NewtonJacobian         J;
       J.graph             = &graph;
       J.external_diagonal = &external_diagonal;
       J.dT_dH.assign(n, 0.);
@@ -277,7 +281,7 @@ namespace sphcast
                 {
                   J.row_scale[i]      = 0.;
                   J.preconditioner[i] = 1.;
-                  delta[i]            = 0.;
+                  rhs[i]              = 0.;
                   continue;
                 }
               const EnthalpyModel &m  = model(particles, i);
@@ -290,23 +294,21 @@ namespace sphcast
               J.preconditioner[i] =
                 1. + J.row_scale[i] *
                        (graph.diagonal[i] + external_diagonal[i]) * J.dT_dH[i];
-              delta[i] = -residual[i];
+              rhs[i] = -residual[i];
             }
           // GMRES in place: b = -R in delta, the solution overwrites x.
-          std::vector<double> x(n, 0.);
-          {
-            Gmres gmres(x, delta, inverse_cp, J);
-            // SPGMR's test is on the scaled, preconditioned residual: a
-            // tolerance relative to b itself, where the diagonal is large
-            // (long steps), let it stop almost at once, and Newton then
-            // converged linearly at a rate near 0.75.
-            double b2 = 0.;
-            for (std::size_t i = 0; i < n; ++i)
-              b2 += std::pow(delta[i] * inverse_cp[i] / J.preconditioner[i], 2);
-            report.linear_iterations += gmres.solve(
-              std::max(1e-4 * std::sqrt(b2), 1e-3 * newton_tolerance));
-          }
-          delta.swap(x);
+          if (!gmres)
+            gmres = std::make_unique<Gmres>(x, rhs, inverse_cp, J);
+          // SPGMR's test is on the scaled, preconditioned residual: a
+          // tolerance relative to b itself, where the diagonal is large
+          // (long steps), let it stop almost at once, and Newton then
+          // converged linearly at a rate near 0.75.
+          double b2 = 0.;
+          for (std::size_t i = 0; i < n; ++i)
+            b2 += std::pow(rhs[i] * inverse_cp[i] / J.preconditioner[i], 2);
+          report.linear_iterations += gmres->solve(
+            std::max(1e-4 * std::sqrt(b2), 1e-3 * newton_tolerance));
+          std::copy(x.begin(), x.end(), delta.begin());
           // A particle whose update crosses a kink of T(H) (the liquidus,
           // the plateau's ends) stops at it: beyond it the slope Newton
           // used is wrong, and particles that jumped back and forth across

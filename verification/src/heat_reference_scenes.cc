@@ -38,12 +38,14 @@ namespace sphcast
       slab_error(const unsigned int       n,
                  const double             fo,
                  SceneCost               *cost,
-                 const ThermalIntegration integration)
+                 const ThermalIntegration integration,
+                 const double             implicit_tolerance)
       {
-        const double       T0 = 400., T_w = 300., l = 0.1;
-        Strip<2>           strip(l, n, 2500.);
-        const HeatSettings s = slab_settings(T0, T_w);
-        ThermalSolver<2>   solver(s, strip.h);
+        const double T0 = 400., T_w = 300., l = 0.1;
+        Strip<2>     strip(l, n, 2500.);
+        HeatSettings s       = slab_settings(T0, T_w);
+        s.implicit_tolerance = implicit_tolerance;
+        ThermalSolver<2> solver(s, strip.h);
         solver.initialise(strip.particles);
         const double       alpha = 100. / (2500. * 1000.);
         const unsigned int steps = run_to(solver,
@@ -152,7 +154,8 @@ namespace sphcast
       stefan_error(const double             St,
                    const unsigned int       n,
                    SceneCost               *cost,
-                   const ThermalIntegration integration)
+                   const ThermalIntegration integration,
+                   const double             implicit_tolerance)
       {
         const double rho = pure_density, c = pure_specific_heat,
                      T_m = pure_melting_point;
@@ -165,7 +168,9 @@ namespace sphcast
         for (std::size_t i = 0; i < strip.particles.n_particles(); ++i)
           if (strip.particles.position[i][0] > l)
             strip.particles.material[i] = 3;
-        ThermalSolver<2> solver(stefan_settings(L, T_w, T_m, k, k), strip.h);
+        HeatSettings settings       = stefan_settings(L, T_w, T_m, k, k);
+        settings.implicit_tolerance = implicit_tolerance;
+        ThermalSolver<2> solver(settings, strip.h);
         solver.set_wall_type(3, ThermalWallType::adiabatic, 0.);
         solver.initialise(strip.particles);
         double        errors[2];

@@ -277,7 +277,8 @@ namespace sphcast
         unsigned int       n,
         double             fo,
         SceneCost         *cost        = nullptr,
-        ThermalIntegration integration = ThermalIntegration::explicit_euler);
+        ThermalIntegration integration = ThermalIntegration::explicit_euler,
+        double             implicit_tolerance = 7.5e-4);
 
       /// A pure metal (2500 kg/m^3, 1000 J/(kg K), melting at 933.47 K) with
       /// conductivity @p k_s below and @p k_l above the melting point
@@ -305,7 +306,8 @@ namespace sphcast
         double             St,
         unsigned int       n,
         SceneCost         *cost        = nullptr,
-        ThermalIntegration integration = ThermalIntegration::explicit_euler);
+        ThermalIntegration integration = ThermalIntegration::explicit_euler,
+        double             implicit_tolerance = 7.5e-4);
 
       /// Heat settings of the A356 hard cases: library A356 melt at 680 °C
       /// (953.15 K), solidification by @p model, particles frozen at
