@@ -82,15 +82,7 @@ namespace sphcast
     if (coupler)
       coupler->step(until);
     else
-      {
-        // An implicit heat step at rest may be long: the run's last one
-        // ends at its end time.
-        if (heat)
-          heat->set_step_limit(until > sim->time() ?
-                                 until - sim->time() :
-                                 std::numeric_limits<double>::infinity());
-        sim->step();
-      }
+      sim->step();
   }
 
 

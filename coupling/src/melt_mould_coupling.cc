@@ -301,11 +301,11 @@ namespace sphcast
       if (by_length)
         {
           current_sub_steps = 1;
-          // The run's last step ends at its end time.
-          thermal->set_step_limit(
-            step_until > sim.time() ?
-              std::min(step_length_limit, step_until - sim.time()) :
-              step_length_limit);
+          // Not shortened to end at the run's end time: a restart from the
+          // final checkpoint of a shorter run then continues as the longer
+          // run would have (as K sub-steps do, the last step ending past
+          // the end time).
+          thermal->set_step_limit(step_length_limit);
         }
       else
         thermal->set_step_limit(std::numeric_limits<double>::infinity());

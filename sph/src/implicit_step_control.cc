@@ -81,10 +81,12 @@ namespace sphcast
           *this = ImplicitStepControl(tol);
           return;
         }
-      const auto &r     = archive.reals(prefix + "reals");
-      const auto &c     = archive.integers(prefix + "counts");
-      planned           = r.at(0);
-      error_estimate    = r.at(1);
+      const auto &r  = archive.reals(prefix + "reals");
+      const auto &c  = archive.integers(prefix + "counts");
+      planned        = r.at(0);
+      error_estimate = r.at(1);
+      // A state saved before the scale was kept sets it again.
+      scale             = r.size() > 2 ? r[2] : 0.;
       steps             = static_cast<unsigned long>(c.at(0));
       unconverged       = static_cast<unsigned long>(c.at(1));
       newton_iterations = static_cast<unsigned long>(c.at(2));
