@@ -164,8 +164,6 @@ namespace sphcast
         start_solid_fraction = particles.solid_fraction;
       const std::vector<double> H0 = particles.enthalpy;
 
-      // The Newton tolerance: a fiftieth of the step's error tolerance,
-      // so that the step's error is the time discretisation's.
       // The tolerance's scale: the scene's temperature span at its first
       // implicit step (melt against mould, wall or chill).
       if (!step_control.has_temperature_scale())
@@ -179,6 +177,8 @@ namespace sphcast
               }
           step_control.set_temperature_scale(hi > lo ? hi - lo : 1.);
         }
+      // The Newton tolerance: a fiftieth of the step's error tolerance,
+      // so that the step's error is the time discretisation's.
       const double       newton_tolerance = 0.02 * step_control.tolerance();
       const unsigned int max_newton       = 25;
 
