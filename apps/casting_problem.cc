@@ -6,7 +6,6 @@
 #include "heat_parameters.h"
 #include "sph_parameters.h"
 
-#include <limits>
 #include <sphcast/common/input_error.h>
 
 namespace sphcast

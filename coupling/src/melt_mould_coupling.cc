@@ -255,9 +255,7 @@ namespace sphcast
     bool
     MeltMouldCoupling<dim>::melt_flows() const
     {
-      const sph::SceneSettings &scene = sim.settings();
-      return scene.flow_enabled &&
-             (!(scene.flow_end_time > 0.) || sim.time() < scene.flow_end_time);
+      return sim.settings().flow_active_at(sim.time());
     }
 
     template <int dim>
@@ -364,9 +362,8 @@ namespace sphcast
           current_sub_steps = K_redo;
           current_implicit  = implicit_redo;
           step_length_limit = length_redo;
-          thermal->set_step_limit(by_length ?
-                                    step_length_limit :
-                                    std::numeric_limits<double>::infinity());
+          if (by_length)
+            thermal->set_step_limit(step_length_limit);
           ++rejected_steps;
         }
       return dt;

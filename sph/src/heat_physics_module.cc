@@ -55,10 +55,7 @@ namespace sphcast
     bool
     HeatPhysicsModule<dim>::implicit_at(const StepContext<dim> &ctx) const
     {
-      const SceneSettings &s     = ctx.settings;
-      const bool           flows = s.flow_enabled && (!(s.flow_end_time > 0.) ||
-                                            ctx.time < s.flow_end_time);
-      return !flows && implicit_at_rest();
+      return !ctx.settings.flow_active_at(ctx.time) && implicit_at_rest();
     }
 
 

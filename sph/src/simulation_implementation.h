@@ -277,8 +277,7 @@ namespace sphcast
       bool
       flow_active() const
       {
-        return s.flow_enabled &&
-               (!(s.flow_end_time > 0.) || time < s.flow_end_time);
+        return s.flow_active_at(time);
       }
       double
       stable_time_step();

@@ -273,8 +273,15 @@ namespace sphcast
       /// stop, velocities are zero and the run goes on thermal only (a
       /// filled casting solidifying, at the heat's step instead of the
       /// acoustic one); <= 0: the flow runs to the end.
-      double     flow_end_time = 0.;
-      KernelType kernel        = KernelType::cubic_spline;
+      double flow_end_time = 0.;
+      /// Whether continuity and momentum run in a step starting at @p time
+      /// [s] (Flow/Enabled, before Flow/End time).
+      bool
+      flow_active_at(const double time) const
+      {
+        return flow_enabled && (!(flow_end_time > 0.) || time < flow_end_time);
+      }
+      KernelType kernel = KernelType::cubic_spline;
       /// Smoothing length over particle spacing h/dp [-].
       double         h_over_dp = 1.3;
       ViscosityModel viscosity = ViscosityModel::cleary1998;

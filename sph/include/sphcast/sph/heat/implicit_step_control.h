@@ -60,6 +60,14 @@ namespace sphcast
       double
       next_step(double first) const;
 
+      /// Whether an implicit step has planned the next one (next_step()
+      /// does not return its argument).
+      bool
+      has_planned_step() const
+      {
+        return planned > 0.;
+      }
+
       /**
        * Record an implicit step of @p dt [s] with local error estimate
        * @p error [K]; @p converged false (Newton did not meet its

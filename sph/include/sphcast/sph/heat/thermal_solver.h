@@ -201,7 +201,10 @@ namespace sphcast
       double
       implicit_time_step(const Particles<dim> &particles) const
       {
-        return step_control.next_step(time_step_limit(particles));
+        // The explicit limit (a pass over the particles' properties) only
+        // where no implicit step has planned the next one.
+        return step_control.has_planned_step() ? step_control.next_step(0.) :
+                                                 time_step_limit(particles);
       }
 
       /// The implicit step control.
@@ -209,13 +212,6 @@ namespace sphcast
       implicit_step_control() const
       {
         return step_control;
-      }
-
-      /// The last solve_implicit()'s report.
-      const ImplicitSolveReport &
-      last_implicit_report() const
-      {
-        return implicit_report;
       }
 
       /**
