@@ -197,6 +197,10 @@ namespace sphcast
     , peak_wall(-std::numeric_limits<double>::infinity())
     , peak_wall_time(nan)
     , fill_time(nan)
+    , wall_at_fill(nan)
+    , wall_at_fully_solid(nan)
+    , last_tick(std::chrono::steady_clock::now())
+    , last_tick_time(problem.simulation().time())
   {
     if (!restarting)
       write_fields();
@@ -498,6 +502,7 @@ namespace sphcast
                           0.;
     particle_steps +=
       (sim.n_steps() - sph_steps_before) * sim.particles().n_particles();
+    track_phase_wall();
 
     // Health check after every step (every coupling step, i.e. every K SPH
     // steps, with a mould): one pass over the particles, a few per cent of
@@ -517,6 +522,10 @@ namespace sphcast
       }
     track_fill(d);
     track_solidification();
+    if (std::isnan(wall_at_fill) && !std::isnan(fill_time))
+      wall_at_fill = wall_flow + wall_rest;
+    if (std::isnan(wall_at_fully_solid) && !std::isnan(time_fully_solid))
+      wall_at_fully_solid = wall_flow + wall_rest;
 
     const bool probe_now = sim.time() >= next_probe - 1e-15;
     const bool field_now =
@@ -545,6 +554,23 @@ namespace sphcast
       }
     ++loop_steps;
     return true;
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::track_phase_wall()
+  {
+    const auto   now = std::chrono::steady_clock::now();
+    const double seconds =
+      std::chrono::duration<double>(now - last_tick).count();
+    if (problem.scene_settings().flow_active_at(last_tick_time))
+      wall_flow += seconds;
+    else
+      wall_rest += seconds;
+    last_tick      = now;
+    last_tick_time = sim.time();
   }
 
 
@@ -618,6 +644,8 @@ namespace sphcast
                     static_cast<std::int64_t>(loop_steps)});
     // Not state proper: the wall time that a restart adds up.
     a.put_real("run/wall_time_s", wall_before + wall_this_run);
+    a.put_reals("run/phase_wall_s",
+                {wall_flow, wall_rest, wall_at_fill, wall_at_fully_solid});
   }
 
 
@@ -678,6 +706,17 @@ namespace sphcast
     particle_steps             = static_cast<unsigned long long>(c.at(2));
     loop_steps                 = static_cast<unsigned long>(c.at(3));
     wall_before                = a.real("run/wall_time_s");
+    // A checkpoint written before the phases were timed starts them now.
+    if (a.contains("run/phase_wall_s"))
+      {
+        const auto &w       = a.reals("run/phase_wall_s");
+        wall_flow           = w.at(0);
+        wall_rest           = w.at(1);
+        wall_at_fill        = w.at(2);
+        wall_at_fully_solid = w.at(3);
+      }
+    last_tick      = std::chrono::steady_clock::now();
+    last_tick_time = sim.time();
     // The series as they stood at the checkpoint: rows a killed run wrote
     // after it vanish now.
     out.flush_csv();
@@ -830,7 +869,13 @@ namespace sphcast
     s["particle_steps_per_second"] = wall > 0 ? particle_steps / wall : 0.;
     s["peak_memory_bytes"]         = peak_memory_bytes();
     s["profile"]                   = run_profile_json();
-    s["bytes_per_particle"]        = sim.bytes_per_particle();
+    // Time to solution by phase (docs/performance.md, time to solution).
+    s["profile"]["phases"]  = {{"flow_wall_s", wall_flow},
+                               {"rest_wall_s", wall_rest},
+                               {"wall_at_fill_s", number_or_null(wall_at_fill)},
+                               {"wall_at_fully_solid_s",
+                                number_or_null(wall_at_fully_solid)}};
+    s["bytes_per_particle"] = sim.bytes_per_particle();
     summarise_energy(s);
     summarise_casting(s);
     summarise_mould(s);

@@ -6,6 +6,7 @@
 #include "particle_output.h"
 #include "run_output.h"
 
+#include <chrono>
 #include <sphcast/common/csv_series.h>
 #include <sphcast/common/state_archive.h>
 #include <sphcast/sph/simulation.h>
@@ -174,6 +175,11 @@ namespace sphcast
     void
     log_summary(const nlohmann::json &s, double wall);
 
+    /// Add the wall time since the last call to the phase of the step that
+    /// just ended (the melt flowing or at rest at its start).
+    void
+    track_phase_wall();
+
     const CastingProblem<dim>  &problem;
     const sph::Simulation<dim> &sim;
     RunOutput                  &out;
@@ -214,6 +220,19 @@ namespace sphcast
     unsigned long long particle_steps       = 0;
     unsigned long      loop_steps           = 0;
     double             wall_before          = 0.;
+    /**
+     * Wall time of the time loop over all runs [s]: in steps that began
+     * with the melt flowing (filling, settling) and at rest (the thermal
+     * phase), and the loop's wall time when the fill time and the fully
+     * solid milestone were reached (NaN: not yet). Wall-clock figures, not
+     * state: a restart continues them, a bitwise comparison leaves them
+     * out.
+     */
+    double wall_flow = 0., wall_rest = 0.;
+    double wall_at_fill, wall_at_fully_solid;
+    /// The clock at the end of the last step, and the simulated time then.
+    std::chrono::steady_clock::time_point last_tick;
+    double                                last_tick_time = 0.;
   };
 } // namespace sphcast
 

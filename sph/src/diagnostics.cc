@@ -157,6 +157,14 @@ namespace sphcast
       std::size_t       leaked = 0;
       const std::size_t n      = p.n_particles();
       const double      depth  = -0.5 * dp;
+      // The signed distance is 1-Lipschitz: a particle whose distance was d
+      // at x_c is not leaked while |x - x_c| < d - depth, and needs no new
+      // distance until it has moved that far (less a margin far above the
+      // distance's round-off). A melt moves a small fraction of dp per step,
+      // so the distance, which dominated a 3D step with a surface mesh, is
+      // evaluated every few tens of steps per particle, with the same count.
+      const double margin = 1e-6 * dp;
+      leak_clearance.resize(n);
       // clang-format off
 #pragma omp parallel for num_threads(n_threads) reduction(+ : leaked) schedule(static)
       // clang-format on
@@ -169,8 +177,13 @@ namespace sphcast
           for (int d = 0; d < dim; ++d)
             if (!s.periodic[d] && (x[d] < domain_lo[d] || x[d] > domain_hi[d]))
               out = true;
-          if (!out && geometry->distance(x) < depth)
-            out = true;
+          LeakClearance &c = leak_clearance[i];
+          if (!out && !(c.id == p.id[i] && norm(x - c.position) < c.clearance))
+            {
+              const double d = geometry->distance(x);
+              out            = d < depth;
+              c              = {p.id[i], x, d - depth - margin};
+            }
           if (!std::isfinite(x[0]))
             out = true;
           leaked += out;

@@ -62,6 +62,7 @@ namespace sphcast
       permute(wall_viscous_velocity);
       permute(piston_of);
       permute(inlet_of);
+      permute(leak_clearance);
       for (auto &m : modules)
         m->renumbered(old_of_new);
       cells_valid = false;

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <sphcast/sph/neighbour_search.h>
 #include <stdexcept>
@@ -94,6 +95,53 @@ namespace sphcast
       cursor.assign(cell_start.begin(), cell_start.end() - 1);
       for (std::size_t i = 0; i < cell_of_point.size(); ++i)
         sorted[cursor[cell_of_point[i]]++] = static_cast<std::uint32_t>(i);
+    }
+
+    template <int dim>
+    void
+    CellList<dim>::mark_cells_near_group(const unsigned int         g,
+                                         std::vector<std::uint8_t> &near) const
+    {
+      near.assign(cells_per_group, 0);
+      if (g >= groups || sorted.empty())
+        return;
+      const std::uint32_t *start = cell_start.data() + g * cells_per_group;
+      for (std::size_t c = 0; c < cells_per_group; ++c)
+        {
+          if (start[c + 1] == start[c])
+            continue;
+          // Coordinates of c, x fastest (cell_index()).
+          std::array<int, dim> cc;
+          std::size_t          rest = c;
+          for (int d = 0; d < dim; ++d)
+            {
+              cc[d] = static_cast<int>(rest % static_cast<std::size_t>(n[d]));
+              rest /= static_cast<std::size_t>(n[d]);
+            }
+          // Every offset in {-1, 0, 1}^dim, the first direction fastest.
+          std::array<int, dim> offset;
+          offset.fill(-1);
+          for (bool more = true; more;)
+            {
+              std::size_t neighbour = 0;
+              bool        inside    = true;
+              for (int d = dim - 1; d >= 0; --d)
+                {
+                  int cd = cc[d] + offset[d];
+                  if (periodic[d])
+                    cd = cd < 0 ? cd + n[d] : (cd >= n[d] ? cd - n[d] : cd);
+                  else if (cd < 0 || cd >= n[d])
+                    inside = false;
+                  neighbour = neighbour * n[d] + (inside ? cd : 0);
+                }
+              if (inside)
+                near[neighbour] = 1;
+              int d = 0;
+              while (d < dim && ++offset[d] > 1)
+                offset[d++] = -1;
+              more = d < dim;
+            }
+        }
     }
 
     template <int dim>

@@ -226,6 +226,19 @@ namespace sphcast
       // particle arrays directly.
       std::vector<double>   thread_density_rates;
       std::vector<Vec<dim>> thread_accelerations;
+      // Per cell of the current cell list: whether fluid lies in it or next
+      // to it (CellList::mark_cells_near_group()), for the boundary pass.
+      std::vector<std::uint8_t> cells_near_fluid;
+      /// What the leak check knows of fluid particle i since its last
+      /// distance evaluation: the particle (by id), where it was, and how
+      /// far it could move from there and still not be leaked [m].
+      struct LeakClearance
+      {
+        std::uint64_t id        = std::numeric_limits<std::uint64_t>::max();
+        Vec<dim>      position  = Vec<dim>();
+        double        clearance = -internal::inf;
+      };
+      std::vector<LeakClearance> leak_clearance;
 
       StepContext<dim>
       context()

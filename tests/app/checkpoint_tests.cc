@@ -255,7 +255,7 @@ TEST(Restart, KilledCoupledRunContinuesBitwise)
   EXPECT_EQ(a.real("sph/time"), b.real("sph/time"));
   EXPECT_GT(a.reals("sph/particles/position").size(), 0u);
   EXPECT_GT(a.reals("fem/temperature").size(), 0u);
-  expect_bitwise_equal(a, b, {"run/wall_time_s"});
+  expect_bitwise_equal(a, b, {"run/wall_time_s", "run/phase_wall_s"});
 
   for (const char *f :
        {"ledger.csv", "thermal.csv", "mould_probes.csv", "probes.csv"})

@@ -116,6 +116,39 @@ TEST(RunCases, TinyCoupledCastingCompletes)
   // The fill fraction series: header and rising values.
   const std::string ledger = slurp(out + "/ledger.csv");
   EXPECT_NE(ledger.find("fill_fraction"), std::string::npos);
+  // The melt flows throughout: the loop's wall time is all flow.
+  const auto &phases = s["profile"]["phases"];
+  EXPECT_GT(phases["flow_wall_s"].get<double>(), 0.);
+  EXPECT_EQ(phases["rest_wall_s"].get<double>(), 0.);
+  EXPECT_LE(phases["flow_wall_s"].get<double>(),
+            s["wall_time_s"].get<double>());
+  EXPECT_TRUE(phases["wall_at_fully_solid_s"].is_null());
+}
+
+// The time to solution by phase (summary.json profile.phases): a pour that
+// stops at 30 ms, the melt at rest from 50 ms (Flow/End time), thermal
+// only to 0.3 s. Both phases take wall time, together no more than the
+// run's; the fill milestone, where reached, lies inside the flow phase.
+TEST(RunCases, WallTimeIsSplitIntoFlowAndRestPhases)
+{
+  const std::string dir = fresh_directory("run_tiny_phases");
+  write_text(dir + "/case.prm", tiny_coupled_case(0.3));
+  const auto r = run_sphcast("run case.prm --output out --set "
+                             "'Inflow/Speed table=0:0.3, 0.03:0.3, 0.031:0' "
+                             "--set 'Flow/End time=0.05'",
+                             dir);
+  ASSERT_EQ(r.exit_status, 0) << r.out << r.err;
+  const auto   s      = read_summary(dir + "/out");
+  const auto  &phases = s["profile"]["phases"];
+  const double flow   = phases["flow_wall_s"].get<double>(),
+               rest   = phases["rest_wall_s"].get<double>();
+  EXPECT_GT(flow, 0.);
+  EXPECT_GT(rest, 0.);
+  EXPECT_LE(flow + rest, s["wall_time_s"].get<double>());
+  if (!phases["wall_at_fill_s"].is_null())
+    EXPECT_LE(phases["wall_at_fill_s"].get<double>(), flow);
+  EXPECT_EQ(phases["wall_at_fully_solid_s"].is_null(),
+            s["time_to_full_solidification_s"].is_null());
 }
 
 // (b) A run that goes wrong stops: a sound speed of 0.05 m/s with 10 ms

@@ -25,18 +25,26 @@ namespace
     return x;
   }
 
+  /// A cell list periodic over [-0.2 L, L) in the directions @p periodic,
+  /// the period of random_points().
+  template <int dim>
+  CellList<dim>
+  cells_with_period(const std::array<bool, dim> &periodic, const double L)
+  {
+    CellList<dim> cells;
+    for (int d = 0; d < dim; ++d)
+      if (periodic[d])
+        cells.set_periodicity(d, -0.2 * L, L);
+    return cells;
+  }
+
   template <int dim>
   void
   compare_with_brute_force(const std::array<bool, dim> &periodic)
   {
     const double  L = 1.0, radius = 0.073;
     auto          x = random_points<dim>(dim == 3 ? 3000 : 2000, L, 42 + dim);
-    CellList<dim> cells;
-    for (int d = 0; d < dim; ++d)
-      if (periodic[d])
-        {
-          cells.set_periodicity(d, -0.2 * L, L);
-        }
+    CellList<dim> cells = cells_with_period<dim>(periodic, L);
     cells.build(x, radius);
     ASSERT_GT(cells.n_cells(), 1u);
     std::size_t n_pairs = 0;
@@ -132,12 +140,9 @@ void
 check_groups_and_pairs(const std::array<bool, dim> &periodic)
 {
   const double  L = 1.0, radius = 0.09;
-  auto          x = random_points<dim>(dim == 3 ? 2500 : 1500, L, 11 + dim);
-  CellList<dim> cells;
-  for (int d = 0; d < dim; ++d)
-    if (periodic[d])
-      cells.set_periodicity(d, -0.2 * L, L);
-  const auto group_of = [](const std::size_t i) {
+  auto          x     = random_points<dim>(dim == 3 ? 2500 : 1500, L, 11 + dim);
+  CellList<dim> cells = cells_with_period<dim>(periodic, L);
+  const auto    group_of = [](const std::size_t i) {
     return (i % 3 == 0) ? 1u : 0u;
   };
   cells.build(x, radius, 2, group_of);
@@ -217,4 +222,65 @@ TEST(CellList, GroupsAndEachPairOnce3D)
 {
   check_groups_and_pairs<3>({false, false, false});
   check_groups_and_pairs<3>({true, true, false});
+}
+
+// CellList::mark_cells_near_group(): no point of a cell marked "not near"
+// has a neighbour of the group within the radius (the boundary pass skips
+// those points), while cells far from the group are marked so (else the
+// skip would save nothing). The group sits in a corner of the cloud; with a
+// periodic direction its images across the period count as near.
+template <int dim>
+void
+check_cells_near_group(const std::array<bool, dim> &periodic)
+{
+  const double  L = 1.0, radius = 0.09;
+  auto          x     = random_points<dim>(dim == 3 ? 4000 : 2500, L, 5 + dim);
+  CellList<dim> cells = cells_with_period<dim>(periodic, L);
+  // Group 0: the points near the lower corner (-0.2 L, ...).
+  const auto group_of = [&](const std::size_t i) {
+    double r2 = 0.;
+    for (int d = 0; d < dim; ++d)
+      r2 += (x[i][d] + 0.2 * L) * (x[i][d] + 0.2 * L);
+    return r2 < 0.5 * 0.5 * L * L ? 0u : 1u;
+  };
+  cells.build(x, radius, 2, group_of);
+  std::vector<std::uint8_t> near;
+  cells.mark_cells_near_group(0, near);
+  ASSERT_EQ(near.size(), cells.n_cells());
+  std::size_t n_skipped = 0, n_with_group_neighbour = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    {
+      bool has = false;
+      for (std::size_t j = 0; j < x.size() && !has; ++j)
+        {
+          if (j == i || group_of(j) != 0)
+            continue;
+          Vec<dim> r = x[i] - x[j];
+          for (int k = 0; k < dim; ++k)
+            if (periodic[k])
+              r[k] -= 1.2 * L * std::round(r[k] / (1.2 * L));
+          has = norm(r) < radius;
+        }
+      n_with_group_neighbour += has;
+      if (!near[cells.cell_of(i)])
+        {
+          ++n_skipped;
+          EXPECT_FALSE(has)
+            << "point " << i << " has a group-0 neighbour in a cell marked far";
+        }
+    }
+  EXPECT_GT(n_with_group_neighbour, x.size() / 20);
+  EXPECT_GT(n_skipped, x.size() / 2);
+  // The group's own points are all in marked cells.
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if (group_of(i) == 0)
+      EXPECT_TRUE(near[cells.cell_of(i)]);
+}
+
+TEST(CellList, CellsNearGroupHoldEveryNeighbour)
+{
+  check_cells_near_group<2>({false, false});
+  check_cells_near_group<2>({true, true});
+  check_cells_near_group<3>({false, false, false});
+  check_cells_near_group<3>({true, false, true});
 }

@@ -194,6 +194,28 @@ namespace sphcast
       }
 
       /**
+       * The cell that point @p i was binned into by the last build(), in
+       * [0, n_cells()) whatever its group.
+       */
+      std::size_t
+      cell_of(const std::size_t i) const
+      {
+        return cell_of_point[i] % cells_per_group;
+      }
+
+      /**
+       * Set @p near[c], for every cell c, to whether a point of group @p g
+       * lies in c or in one of the 3^dim cells around it (periodic
+       * directions wrapped). A point of cell c has no neighbour of group g
+       * within the cell size where near[c] is 0, so a pass over points that
+       * looks for neighbours of that group can skip them at one load each:
+       * wall particles far from any melt cost nothing that way.
+       */
+      void
+      mark_cells_near_group(const unsigned int         g,
+                            std::vector<std::uint8_t> &near) const;
+
+      /**
        * Point indices sorted by cell (stable within a cell): the permutation
        * that makes neighbouring points neighbours in memory. Renumbering the
        * particle arrays with it improves cache locality of later steps.
