@@ -69,15 +69,17 @@ namespace sphcast
       return l;
     }
 
-    /// The benchmarks the command line names (all when it names none);
-    /// InputError for an unknown name.
+    /// The benchmarks the command line names (when it names none, all but
+    /// those run only on request); InputError for an unknown name.
     std::vector<Benchmark>
     select_benchmarks(const CommandLine &cl)
     {
       const auto             all = benchmarks();
       std::vector<Benchmark> selected;
       if (cl.arguments.empty())
-        selected = all;
+        for (const auto &b : all)
+          if (!b.on_request || cl.quick)
+            selected.push_back(b);
       for (const auto &name : cl.arguments)
         {
           bool found = false;

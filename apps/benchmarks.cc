@@ -256,6 +256,7 @@ namespace sphcast
                    mould_fem_ranks});
     all.push_back(bench::profile_benchmark());
     all.push_back(bench::lobovsky_benchmark());
+    all.push_back(bench::time_to_solution_benchmark());
     return all;
   }
 } // namespace sphcast

@@ -33,6 +33,9 @@ namespace sphcast
     std::string                                    name;
     std::string                                    description;
     std::function<BenchTable(const CommandLine &)> run;
+    /// Run only when named (or with --quick): the whole benchmark takes
+    /// longer than all the others together.
+    bool on_request = false;
   };
 
   /// Every benchmark, in the order `sphcast bench` runs them.
@@ -107,6 +110,11 @@ namespace sphcast
     /// pressure peaks (benchmarks_validation.cc).
     Benchmark
     lobovsky_benchmark();
+
+    /// The casting cases from pour to fully solid, wall time by phase
+    /// (benchmarks_time_to_solution.cc).
+    Benchmark
+    time_to_solution_benchmark();
   } // namespace bench
 } // namespace sphcast
 

@@ -87,17 +87,26 @@ namespace sphcast
                         f_end   = cells.group_range(0).second;
       const auto &x             = p.position;
       const auto &v             = p.velocity;
-      std::fill(p.density_rate.begin(), p.density_rate.end(), 0.);
       inverse_density.resize(n);
-      for (std::size_t i = 0; i < n; ++i)
-        inverse_density[i] = 1. / p.density[i];
       if (T > 1)
-        thread_density_rates.assign(T * n, 0.);
+        thread_density_rates.resize(T * n);
 #pragma omp parallel num_threads(T)
       {
         double *acc = T > 1 ? thread_density_rates.data() +
                                 std::size_t(omp_get_thread_num()) * n :
                               p.density_rate.data();
+        // The per-particle scratch and each thread's own accumulator in
+        // parallel: a serial pass over n particles is a share of the step
+        // that no second thread can take. Each thread writes only its own
+        // accumulator below, so no barrier is needed after the fill.
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            p.density_rate[i]  = 0.;
+            inverse_density[i] = 1. / p.density[i];
+          }
+        if (T > 1)
+          std::fill(acc, acc + n, 0.);
 #pragma omp for schedule(static)
         for (std::size_t k = f_begin; k < f_end; ++k)
           {

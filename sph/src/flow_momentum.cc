@@ -45,17 +45,30 @@ namespace sphcast
     Simulation<dim>::Implementation::momentum_rates(const Kernel &W)
     {
       const std::size_t n = p.n_particles();
+      const unsigned    T = n_threads;
       inverse_density.resize(n);
       pressure_over_density2.resize(n);
-      for (std::size_t i = 0; i < n; ++i)
-        {
-          inverse_density[i] = 1. / p.density[i];
-          pressure_over_density2[i] =
-            p.pressure[i] * inverse_density[i] * inverse_density[i];
-        }
-      std::fill(p.acceleration.begin(), p.acceleration.end(), Vec<dim>());
-      if (n_threads > 1)
-        thread_accelerations.assign(n_threads * n, Vec<dim>());
+      thread_accelerations.resize(T > 1 ? T * n : 0);
+      // In parallel, each thread zeroing its own accumulator (continuity
+      // says why).
+      // clang-format off
+#pragma omp parallel num_threads(T)
+      // clang-format on
+      {
+        Vec<dim> *acc = T > 1 ? thread_accelerations.data() +
+                                  std::size_t(omp_get_thread_num()) * n :
+                                nullptr;
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i)
+          {
+            inverse_density[i] = 1. / p.density[i];
+            pressure_over_density2[i] =
+              p.pressure[i] * inverse_density[i] * inverse_density[i];
+            p.acceleration[i] = Vec<dim>();
+          }
+        if (acc)
+          std::fill(acc, acc + n, Vec<dim>());
+      }
       for_wall_model([&](const auto &wall) { momentum_pass(W, wall); });
     }
 

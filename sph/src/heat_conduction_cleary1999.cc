@@ -198,7 +198,8 @@ namespace sphcast
       const unsigned int n_team =
         static_cast<unsigned int>(std::max<std::size_t>(
           1, std::min<std::size_t>(max_threads, n / min_particles_per_thread)));
-      thread_sums.assign(n_team * block, 0.);
+      // Each thread zeroes its own block in the parallel region below.
+      thread_sums.resize(n_team * block);
       const bool collect = coupled_pairs != nullptr;
       if (collect)
         {
@@ -220,6 +221,7 @@ namespace sphcast
       {
         double *const q =
           thread_sums.data() + std::size_t(omp_get_thread_num()) * block;
+        std::fill(q, q + block, 0.);
         double *const                            q_wall  = q + n;
         double *const                            moments = q + 2 * n;
         std::vector<CoupledWallPair<dim>> *const pairs =
