@@ -83,6 +83,17 @@ namespace sphcast
                       Double(1e-6, 0.5),
                       "C in the thermal step limit dt <= C h^2/alpha [-] "
                       "(explicit conduction is unstable above about 0.17).");
+    prm.declare_entry("Evaluation displacement",
+                      "0.1",
+                      Double(0., 1.),
+                      "While the melt flows: the conduction rates are "
+                      "evaluated again once the fastest melt particle may "
+                      "have moved this share of h since their last "
+                      "evaluation (or the explicit step limit has passed), "
+                      "and held over the flow steps in between, as one "
+                      "explicit step [-]; 0: evaluated every flow step "
+                      "(the flow's acoustic step is some hundred times "
+                      "below the heat's).");
     prm.declare_entry("Integration at rest",
                       "Auto",
                       Selection("Auto|Implicit|Explicit"),
@@ -301,7 +312,8 @@ namespace sphcast
       integration == "Explicit" ? sph::ThermalIntegration::explicit_euler :
       integration == "Implicit" ? sph::ThermalIntegration::implicit_euler :
                                   sph::ThermalIntegration::automatic;
-    s.implicit_tolerance = prm.get_double("Implicit tolerance");
+    s.implicit_tolerance      = prm.get_double("Implicit tolerance");
+    s.evaluation_displacement = prm.get_double("Evaluation displacement");
     prm.enter_subsection("Thermal wall");
     const std::string type = prm.get("Type");
     s.wall.type =

@@ -13,7 +13,7 @@ set(SPHCAST_REGRESSION_sphcast_sph_tests
   "FlowVariableSmoothing.ClosedTankEnergyNeverGrows:FlowVariableSmoothing.MomentumConservedInAPeriodicBox:"
   "GeometrySurface.FillFractionAndProbeArrival:GeometrySurface.InletFilledCavityReachesFullFrozenMeltCounts:"
   "GeometrySurface.PouredCavityAtRestHoldsItsSitesByDefault:GeometrySurface.PouredMeltKeepsItsVolumeByDefault:"
-  "HeatConductionCompositeWall.*:"
+  "HeatConductionCompositeWall.*:HeatRateHold.*:"
   "HeatConductionSlab.ConvergenceOrder:ProbeSet.SettledColumnOnWallSensorsAndGauge:"
   "SolidificationHardCases.OneKelvinFreezingRangeDoesNotOscillate:"
   "SolidificationStefan.OnePhaseFrontWithinThreePercent")

@@ -111,6 +111,11 @@ namespace sphcast
     void
     MouldWallExchange<dim>::compute_rates(sph::StepContext<dim> &ctx)
     {
+      // The melt's conduction holds its rates over this flow step: the
+      // exchange holds its own with them (the melt's enthalpy rate still
+      // holds this module's share, the walls' in `rate`).
+      if (thermal->holds_rates())
+        return;
       if (kernel == sph::KernelType::wendland_c2)
         compute_with(sph::WendlandC2Kernel<dim>(ctx.h), ctx);
       else

@@ -64,6 +64,8 @@ namespace sphcast
     void
     HeatPhysicsModule<dim>::compute_rates(StepContext<dim> &ctx)
     {
+      // First: the implicit step's heat terms ask for it.
+      holding = may_hold(ctx);
       if (implicit_at(ctx))
         {
           // The step's end state first, with the other modules' heat
@@ -80,7 +82,46 @@ namespace sphcast
                                   ctx.time_step,
                                   extra);
         }
+      if (holding)
+        {
+          ++n_held;
+          return;
+        }
       thermal->compute_rates(ctx.particles, ctx.cells);
+      evaluated_at = ctx.time;
+      rates_valid  = true;
+      ++n_evaluated;
+    }
+
+
+
+    // While the melt flows the step is acoustic, some hundred times below
+    // the explicit heat limit: evaluating conduction every step is most of
+    // the heat's cost and buys nothing. The rates of an evaluation are held
+    // (one explicit Euler step, integrated over the flow steps it spans)
+    // while the fastest melt particle moves less than a share of h, so
+    // that the pair geometry they were taken at still holds, and no longer
+    // than the explicit limit, which keeps the step stable. Pairs are
+    // antisymmetric whatever their age: the ledger still closes.
+    template <int dim>
+    bool
+    HeatPhysicsModule<dim>::may_hold(const StepContext<dim> &ctx) const
+    {
+      const double share = heat_settings.evaluation_displacement;
+      if (!(share > 0.) || !rates_valid ||
+          !ctx.settings.flow_active_at(ctx.time) || implicit_at(ctx))
+        return false;
+      const Particles<dim> &p     = ctx.particles;
+      double                v2max = 0.;
+      for (std::size_t i = 0; i < p.n_particles(); ++i)
+        if (p.kind[i] == ParticleKind::fluid ||
+            p.kind[i] == ParticleKind::inlet)
+          v2max = std::max(v2max, norm_square(p.velocity[i]));
+      const double held      = ctx.time + ctx.time_step - evaluated_at;
+      const double by_motion = v2max > 0. ?
+                                 share * ctx.h / std::sqrt(v2max) :
+                                 std::numeric_limits<double>::infinity();
+      return held <= std::min(by_motion, thermal->time_step_limit(p));
     }
 
 
@@ -118,6 +159,8 @@ namespace sphcast
     HeatPhysicsModule<dim>::renumbered(
       const std::vector<std::uint32_t> &old_index_of_new)
     {
+      // The thermal solver's held arrays are in the old order.
+      rates_valid = false;
       // Whatever is not kept was removed: its energy leaves the ledger.
       double total = 0., kept = 0.;
       for (const double e : energy_by_index)
@@ -145,6 +188,7 @@ namespace sphcast
                                           begin,
                                           end,
                                           heat_settings.initial_temperature);
+      rates_valid = false;
       cache_energy(ctx.particles);
       update_viscosity(ctx.particles);
     }
@@ -172,6 +216,8 @@ namespace sphcast
       // As the saving run held it (an outlet books the removed particles'
       // energy from this cache), rather than recomputed.
       archive.put_reals(prefix + "energy_by_index", energy_by_index);
+      archive.put_reals(prefix + "rate_hold",
+                        {evaluated_at, rates_valid ? 1. : 0.});
     }
 
 
@@ -183,6 +229,14 @@ namespace sphcast
     {
       thermal->load_state(archive, prefix + "thermal_solver/");
       energy_by_index = archive.reals(prefix + "energy_by_index");
+      // A checkpoint from before the hold existed evaluates at once.
+      rates_valid = false;
+      if (archive.contains(prefix + "rate_hold"))
+        {
+          const auto &hold = archive.reals(prefix + "rate_hold");
+          evaluated_at     = hold.at(0);
+          rates_valid      = hold.at(1) != 0.;
+        }
     }
 
 

@@ -5,6 +5,7 @@
 #include <sphcast/sph/heat/thermal_solver.h>
 #include <sphcast/sph/solidification/solidification_coherency.h>
 #include <sphcast/sph/solidification/solidification_viscosity_krieger1959.h>
+#include <sphcast/sph/state_io.h>
 #include <stdexcept>
 
 namespace sphcast
@@ -459,6 +460,18 @@ namespace sphcast
       outputs.save_state(archive, prefix + "casting_outputs/");
       step_control.save_state(archive, prefix + "implicit_step_control/");
       archive.put_reals(prefix + "previous_rate", previous_rate);
+      // What integrate() takes from the last compute_rates(): a run that
+      // holds its rates over flow steps (HeatPhysicsModule) continues from
+      // a checkpoint with them, wherever the checkpoint falls.
+      std::vector<std::int64_t> held_roles, held_want;
+      for (const ThermalRole r : roles)
+        held_roles.push_back(static_cast<std::int64_t>(r));
+      for (const std::uint8_t g : want_gradient)
+        held_want.push_back(g);
+      archive.put_integers(prefix + "held/roles", held_roles);
+      archive.put_integers(prefix + "held/want_gradient", held_want);
+      archive.put_reals(prefix + "held/wall_heat", wall_heat);
+      state_io::put_vecs<dim>(archive, prefix + "held/gradient", gradient);
     }
 
 
@@ -487,6 +500,20 @@ namespace sphcast
       if (archive.contains(prefix + "previous_rate"))
         previous_rate = archive.reals(prefix + "previous_rate");
       implicit_pending = false;
+      roles.clear();
+      want_gradient.clear();
+      wall_heat.clear();
+      gradient.clear();
+      if (archive.contains(prefix + "held/roles"))
+        {
+          for (const std::int64_t r : archive.integers(prefix + "held/roles"))
+            roles.push_back(static_cast<ThermalRole>(r));
+          for (const std::int64_t g :
+               archive.integers(prefix + "held/want_gradient"))
+            want_gradient.push_back(static_cast<std::uint8_t>(g));
+          wall_heat = archive.reals(prefix + "held/wall_heat");
+          gradient = state_io::get_vecs<dim>(archive, prefix + "held/gradient");
+        }
     }
 
 

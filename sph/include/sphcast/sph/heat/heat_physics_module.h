@@ -8,6 +8,7 @@
 #include <sphcast/sph/heat/thermal_solver.h>
 #include <sphcast/sph/physics_module.h>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace sphcast
@@ -102,6 +103,26 @@ namespace sphcast
 
       /// dH/dt on the current positions; an implicit step first solves for
       /// the step's end state.
+      /**
+       * Whether this step integrates the rates of an earlier step instead
+       * of evaluating them (HeatSettings::evaluation_displacement): set by
+       * compute_rates(), for the heat terms of other modules (the
+       * melt-mould exchange), which hold theirs with it.
+       */
+      bool
+      holds_rates() const
+      {
+        return holding;
+      }
+
+      /// Steps of this object's life that evaluated the rates, and that
+      /// held them (not part of the state: a restart counts anew).
+      std::pair<unsigned long, unsigned long>
+      n_rate_steps() const
+      {
+        return {n_evaluated, n_held};
+      }
+
       void
       compute_rates(StepContext<dim> &ctx) override;
 
@@ -151,6 +172,17 @@ namespace sphcast
       /// m H of every particle whose enthalpy evolves, by index, as of the
       /// end of the last step (0 for the others) [J].
       std::vector<double> energy_by_index;
+      /// The time of the last evaluation of the rates [s], whether they
+      /// may be held (no particle added or renumbered since), and whether
+      /// this step holds them.
+      double        evaluated_at = std::numeric_limits<double>::quiet_NaN();
+      bool          rates_valid  = false;
+      bool          holding      = false;
+      unsigned long n_evaluated = 0, n_held = 0;
+
+      /// Whether the step of @p ctx may integrate the held rates.
+      bool
+      may_hold(const StepContext<dim> &ctx) const;
 
       void
       cache_energy(const Particles<dim> &particles);

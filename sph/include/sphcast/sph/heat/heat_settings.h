@@ -162,6 +162,14 @@ namespace sphcast
        * temperature span at the first implicit step [-].
        */
       double implicit_tolerance = 7.5e-4;
+      /**
+       * While the melt flows: the conduction rates are evaluated anew once
+       * the fastest melt particle may have moved this share of h since
+       * their last evaluation (or the explicit step limit C h^2/alpha has
+       * passed), and held over the flow steps in between [-]; 0: evaluated
+       * every flow step.
+       */
+      double evaluation_displacement = 0.1;
     };
   } // namespace sph
 } // namespace sphcast
