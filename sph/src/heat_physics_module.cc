@@ -89,7 +89,10 @@ namespace sphcast
         }
       thermal->compute_rates(ctx.particles, ctx.cells);
       evaluated_at = ctx.time;
-      rates_valid  = true;
+      // The explicit limit at the evaluation bounds the hold (one pass over
+      // the particles' properties per evaluation, not per held step).
+      hold_limit  = thermal->time_step_limit(ctx.particles);
+      rates_valid = true;
       ++n_evaluated;
     }
 
@@ -121,7 +124,7 @@ namespace sphcast
       const double by_motion = v2max > 0. ?
                                  share * ctx.h / std::sqrt(v2max) :
                                  std::numeric_limits<double>::infinity();
-      return held <= std::min(by_motion, thermal->time_step_limit(p));
+      return held <= std::min(by_motion, hold_limit);
     }
 
 
@@ -217,7 +220,7 @@ namespace sphcast
       // energy from this cache), rather than recomputed.
       archive.put_reals(prefix + "energy_by_index", energy_by_index);
       archive.put_reals(prefix + "rate_hold",
-                        {evaluated_at, rates_valid ? 1. : 0.});
+                        {evaluated_at, rates_valid ? 1. : 0., hold_limit});
     }
 
 
@@ -236,6 +239,7 @@ namespace sphcast
           const auto &hold = archive.reals(prefix + "rate_hold");
           evaluated_at     = hold.at(0);
           rates_valid      = hold.at(1) != 0.;
+          hold_limit       = hold.at(2);
         }
     }
 

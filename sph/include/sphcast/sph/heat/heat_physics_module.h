@@ -172,10 +172,11 @@ namespace sphcast
       /// m H of every particle whose enthalpy evolves, by index, as of the
       /// end of the last step (0 for the others) [J].
       std::vector<double> energy_by_index;
-      /// The time of the last evaluation of the rates [s], whether they
-      /// may be held (no particle added or renumbered since), and whether
-      /// this step holds them.
+      /// The time of the last evaluation of the rates [s], the explicit
+      /// step limit then [s], whether they may be held (no particle added
+      /// or renumbered since), and whether this step holds them.
       double        evaluated_at = std::numeric_limits<double>::quiet_NaN();
+      double        hold_limit   = 0.;
       bool          rates_valid  = false;
       bool          holding      = false;
       unsigned long n_evaluated = 0, n_held = 0;
