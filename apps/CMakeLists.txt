@@ -10,7 +10,7 @@ list(REMOVE_ITEM SPHCAST_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(sphcast_app STATIC ${SPHCAST_APP_SOURCES})
 target_include_directories(sphcast_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sphcast_app PUBLIC sphcast_coupling sphcast_fem sphcast_sph sphcast_common
-                                  sphcast_verification_sph sphcast_verification_fem
+                                  sphcast_verification_sph sphcast_verification_fem sphcast_prepare
                            PRIVATE HDF5::HDF5)
 target_compile_definitions(sphcast_app PRIVATE SPHCAST_VERSION="${PROJECT_VERSION}")
 sphcast_dealii_target(sphcast_app)

@@ -122,6 +122,13 @@ namespace sphcast
                         "Largest time step [s]: SPH steps are adaptive "
                         "below it; the mould and the coupling advance by "
                         "this step.");
+    if (kind == CaseKind::run)
+      prm.declare_entry("Stop when solid",
+                        "false",
+                        dealii::Patterns::Bool(),
+                        "Stop the run, before End time, once every melt "
+                        "particle has solidified (solid fraction 1): a "
+                        "casting's run ends when it is solid.");
     prm.leave_subsection();
 
     prm.enter_subsection("Output");

@@ -2,11 +2,13 @@
 
 #include "case_input.h"
 #include "mould_command.h"
+#include "prepare_command.h"
 
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sphcast/common/input_error.h>
+#include <sphcast/prepare/prepare_settings.h>
 #include <sstream>
 
 
@@ -21,10 +23,12 @@ Usage:
   sphcast run CASE.prm [options]       a scene: SPH melt, with mould FEM and
                                        coupling when the case has a mould
   sphcast mould CASE.prm [options]     stand-alone mould thermal analysis
+  sphcast prepare PART.prm [options]   from a part STL/STEP and its gating to
+                                       a mould mesh, SPH cavity and case
   sphcast verify [NAME...] [options]   verification suite: table + verify.json,
                                        exit status 1 if any check fails
   sphcast bench [NAME...] [options]    speed against error (CSV, JSON, PNG)
-  sphcast params [run|mould]           every parameter: documentation, unit,
+  sphcast params [run|mould|prepare]   every parameter: documentation, unit,
                                        default, allowed range
   sphcast --help | --version
 
@@ -49,14 +53,17 @@ ParaView series (*.pvd) in the output directory.
   {
     const std::string which =
       command_line.arguments.empty() ? "run" : command_line.arguments[0];
-    if (which != "run" && which != "mould")
+    if (which != "run" && which != "mould" && which != "prepare")
       throw InputError("command line",
                        "params " + which,
                        "unknown parameter set",
-                       "run, mould");
+                       "run, mould, prepare");
     dealii::ParameterHandler prm;
-    declare_case_parameters(prm,
-                            which == "run" ? CaseKind::run : CaseKind::mould);
+    if (which == "prepare")
+      prepare::PrepareSettings::declare_parameters(prm);
+    else
+      declare_case_parameters(prm,
+                              which == "run" ? CaseKind::run : CaseKind::mould);
     // deal.II's JSON listing has, per entry, the default, the pattern and
     // the documentation; print them as one readable block per parameter.
     std::ostringstream json;
@@ -114,6 +121,8 @@ ParaView series (*.pvd) in the output directory.
       {
         return run_mould_command(command_line);
       }
+    if (c == "prepare")
+      return run_prepare_command(command_line);
     if (c == "verify")
       return run_verify_command(command_line);
     if (c == "bench")
@@ -121,6 +130,7 @@ ParaView series (*.pvd) in the output directory.
     throw InputError("command line",
                      c,
                      "unknown sub-command",
-                     "run, mould, verify, bench, params, --help, --version");
+                     "run, mould, prepare, verify, bench, params, "
+                     "--help, --version");
   }
 } // namespace sphcast

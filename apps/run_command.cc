@@ -30,6 +30,8 @@ namespace sphcast
       double end_time = 0.;
       /// Time/Time step [s]: the largest SPH step.
       double max_step = 0.;
+      /// Time/Stop when solid.
+      bool stop_when_solid = false;
       /// When the series are written.
       RunOutputSchedule output;
       /// When checkpoints are written.
@@ -41,8 +43,9 @@ namespace sphcast
     {
       RunSettings r;
       prm.enter_subsection("Time");
-      r.end_time = prm.get_double("End time");
-      r.max_step = prm.get_double("Time step");
+      r.end_time        = prm.get_double("End time");
+      r.max_step        = prm.get_double("Time step");
+      r.stop_when_solid = prm.get_bool("Stop when solid");
       prm.leave_subsection();
       prm.enter_subsection("Output");
       r.output.field_interval     = prm.get_double("Interval");
@@ -235,6 +238,8 @@ namespace sphcast
           if (!monitor.after_step(steps_before))
             break;
           checkpoints.after_step(run.end_time, progress.elapsed());
+          if (run.stop_when_solid && monitor.fully_solid())
+            break;
           // The heat step of the melt at rest, as the cavity fills.
           if (monitor.n_loop_steps() % 100 == 0 &&
               sim.time() < problem.scene_settings().flow_end_time)

@@ -809,6 +809,32 @@ namespace sphcast
       {
         s["solidification_start_s"] = number_or_null(time_first_solid);
         s["solid_fraction_max"]     = max_solid;
+        // The hot spot: the melt that became solid last, where shrinkage
+        // porosity forms unless a riser feeds it.
+        const auto &co   = problem.heat_module()->solver().casting_outputs();
+        const auto &p    = sim.particles();
+        double      last = -1.;
+        std::size_t at   = p.n_particles();
+        for (std::size_t i = 0; i < p.n_particles(); ++i)
+          if ((p.kind[i] == sph::ParticleKind::fluid ||
+               p.kind[i] == sph::ParticleKind::frozen) &&
+              p.id[i] < co.n_records() && co.record(p.id[i]).solid_time > last)
+            {
+              last = co.record(p.id[i]).solid_time;
+              at   = i;
+            }
+        if (at < p.n_particles())
+          {
+            std::vector<double> x(p.position[at].x.begin(),
+                                  p.position[at].x.end());
+            s["last_to_freeze"] = {
+              {"solid_time_s", last},
+              {"position_m", x},
+              {"local_solidification_time_s",
+               co.record(p.id[at]).local_solidification_time()}};
+          }
+        else
+          s["last_to_freeze"] = nullptr;
       }
     if (with_fill)
       {

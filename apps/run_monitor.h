@@ -7,6 +7,7 @@
 #include "run_output.h"
 
 #include <chrono>
+#include <cmath>
 #include <sphcast/common/csv_series.h>
 #include <sphcast/common/state_archive.h>
 #include <sphcast/sph/simulation.h>
@@ -86,6 +87,13 @@ namespace sphcast
     n_loop_steps() const
     {
       return loop_steps;
+    }
+
+    /// Whether every melt particle has solidified (solid fraction 1).
+    bool
+    fully_solid() const
+    {
+      return !std::isnan(time_fully_solid);
     }
 
     /// Wall time of the runs before a restart [s] (0 without one).

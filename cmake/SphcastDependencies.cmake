@@ -96,3 +96,12 @@ find_package(MPI QUIET COMPONENTS CXX)
 if(NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "sphcast needs MPI (Debian: apt-get install libopenmpi-dev openmpi-bin).")
 endif()
+
+# `sphcast prepare` builds the mould around a part with the gmsh C++ API
+# (Debian: libgmsh-dev, gmsh 4.8 with OpenCASCADE). No CMake package ships
+# with it; found by name.
+find_path(SPHCAST_GMSH_INCLUDE_DIR gmsh.h)
+find_library(SPHCAST_GMSH_LIBRARY gmsh)
+if(NOT SPHCAST_GMSH_INCLUDE_DIR OR NOT SPHCAST_GMSH_LIBRARY)
+  message(FATAL_ERROR "sphcast needs the gmsh C++ API (Debian: apt-get install libgmsh-dev).")
+endif()

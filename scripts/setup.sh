@@ -7,6 +7,7 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake ninja-build g++ pkg-config ccache
           libdeal.ii-dev libsundials-dev libeigen3-dev libgtest-dev nlohmann-json3-dev
+          libgmsh-dev
           openmpi-bin python3 python3-matplotlib)
 
 missing=()

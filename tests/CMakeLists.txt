@@ -23,7 +23,8 @@ set(SPHCAST_REGRESSION_sphcast_fem_tests
 set(SPHCAST_REGRESSION_sphcast_app_tests
   "ImplicitCoupling.FlowingSceneConverges:Input/*:LobovskyCase.*:PouredVolume.*:Restart.*:RunCases.*:"
   "Verification.Coupled*:"
-  "UserGuide.ShortPourFillsTheStepAndHeatsTheMould")
+  "UserGuide.ShortPourFillsTheStepAndHeatsTheMould:PrepareCommand.SmallPlateFromItsStlToASolidCasting:"
+  "PrepareCommand.PreparedDieCyclesTowardsItsPeriodicState")
 
 set(SPHCAST_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none;OMP_NUM_THREADS=1")
 
@@ -84,6 +85,12 @@ sphcast_add_gtest(sphcast_sph_tests sph LIBS sphcast_sph sphcast_verification_sp
 sphcast_add_gtest(sphcast_fem_tests fem DEALII LIBS sphcast_fem sphcast_common sphcast_verification_fem)
 sphcast_add_gtest(sphcast_fem_mpi_tests fem_mpi DEALII MPI_RANKS 2 LIBS sphcast_fem sphcast_common sphcast_verification_fem)
 sphcast_add_gtest(sphcast_coupling_tests coupling DEALII LIBS sphcast_coupling)
+sphcast_add_gtest(sphcast_prepare_tests prepare DEALII LIBS sphcast_prepare)
+if(TARGET sphcast_prepare_tests)
+  # The STEP test writes its part with gmsh.
+  target_include_directories(sphcast_prepare_tests SYSTEM PRIVATE ${SPHCAST_GMSH_INCLUDE_DIR})
+  target_link_libraries(sphcast_prepare_tests PRIVATE ${SPHCAST_GMSH_LIBRARY})
+endif()
 sphcast_add_gtest(sphcast_app_tests app DEALII LIBS sphcast_app)
 if(TARGET sphcast_app_tests)
   add_dependencies(sphcast_app_tests sphcast)

@@ -10,9 +10,11 @@
 #include <deal.II/distributed/solution_transfer.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/numerics/error_estimator.h>
+#include <deal.II/numerics/rtree.h>
 #include <deal.II/numerics/vector_tools.h>
 #include <limits>
 #include <sphcast/common/input_error.h>
@@ -370,28 +372,57 @@ namespace sphcast
       const unsigned int         rank = Utilities::MPI::this_mpi_process(comm);
       const unsigned int        n_ranks = Utilities::MPI::n_mpi_processes(comm);
       std::vector<unsigned int> owner(points.size(), n_ranks);
+      // Candidates from an R-tree of the owned cells' bounding boxes, the
+      // cell among them that holds the point (the lowest index on a shared
+      // face), found without exceptions. deal.II's
+      // find_active_cell_around_point() searches from the closest vertex
+      // and falls back to all cells, which on the skewed hexahedra of a
+      // split tetrahedral mesh took a minute for the 24 000 wall particles
+      // of a 12 000-cell mould.
+      const GridTools::Cache<dim> cache(tria, mapping);
+      const auto &boxes = cache.get_locally_owned_cell_bounding_boxes_rtree();
+      std::vector<std::pair<BoundingBox<dim>,
+                            typename Triangulation<dim>::active_cell_iterator>>
+        hits;
       for (unsigned int i = 0; i < points.size(); ++i)
-        try
-          {
-            const auto found =
-              GridTools::find_active_cell_around_point(mapping,
-                                                       dof_handler,
-                                                       points[i]);
-            if (found.first.state() == IteratorState::valid &&
-                found.first->is_locally_owned())
-              {
-                where[i].cell = found.first;
-                where[i].reference =
-                  GeometryInfo<dim>::project_to_unit_cell(found.second);
-                owner[i] = rank;
-              }
-          }
-        catch (...)
-          {
-            // not in this rank's part of the mesh
-          }
+        {
+          hits.clear();
+          boxes.query(boost::geometry::index::intersects(points[i]),
+                      std::back_inserter(hits));
+          std::sort(hits.begin(), hits.end(), [](const auto &a, const auto &b) {
+            return a.second->active_cell_index() <
+                   b.second->active_cell_index();
+          });
+          for (const auto &hit : hits)
+            {
+              dealii::Point<dim> unit;
+              mapping.transform_points_real_to_unit_cell(
+                hit.second,
+                ArrayView<const dealii::Point<dim>>(&points[i], 1),
+                ArrayView<dealii::Point<dim>>(&unit, 1));
+              if (unit[0] == std::numeric_limits<double>::infinity() ||
+                  !GeometryInfo<dim>::is_inside_unit_cell(unit, 1e-10))
+                continue;
+              where[i].cell = typename DoFHandler<dim>::active_cell_iterator(
+                &tria, hit.second->level(), hit.second->index(), &dof_handler);
+              where[i].reference =
+                GeometryInfo<dim>::project_to_unit_cell(unit);
+              owner[i] = rank;
+              break;
+            }
+        }
       // A point on a face between ranks: the lowest rank takes it.
       Utilities::MPI::min(owner, comm, owner);
+      // Centres of the locally owned cells, for the points outside the mesh.
+      std::vector<std::pair<dealii::Point<dim>, unsigned int>>    centres;
+      std::vector<typename DoFHandler<dim>::active_cell_iterator> owned_cells;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            centres.emplace_back(cell->center(), owned_cells.size());
+            owned_cells.push_back(cell);
+          }
+      const auto centre_tree = pack_rtree(centres);
       outside.clear();
       for (unsigned int i = 0; i < points.size(); ++i)
         {
@@ -406,16 +437,14 @@ namespace sphcast
           // Outside the mesh: the nearest locally owned cell centre, then the
           // closest point of that cell.
           double best = std::numeric_limits<double>::max();
-          for (const auto &cell : dof_handler.active_cell_iterators())
-            if (cell->is_locally_owned())
-              {
-                const double d = cell->center().distance(points[i]);
-                if (d < best)
-                  {
-                    best          = d;
-                    where[i].cell = cell;
-                  }
-              }
+          std::vector<std::pair<dealii::Point<dim>, unsigned int>> nearest;
+          centre_tree.query(boost::geometry::index::nearest(points[i], 1),
+                            std::back_inserter(nearest));
+          if (!nearest.empty())
+            {
+              best          = nearest[0].first.distance(points[i]);
+              where[i].cell = owned_cells[nearest[0].second];
+            }
           const double       global_best = Utilities::MPI::min(best, comm);
           const unsigned int chosen =
             Utilities::MPI::min(best == global_best ? rank : n_ranks, comm);

@@ -16,6 +16,33 @@ namespace sphcast
   {
     using namespace internal;
 
+    template <int dim>
+    std::vector<std::array<double, 2>>
+    inlet_cross_section(const double radius, const double dp)
+    {
+      std::vector<std::array<double, 2>> sites;
+      const int m = static_cast<int>(std::round(2. * radius / dp));
+      for (int a = 0; a < m; ++a)
+        {
+          const double u = (a + 0.5) * dp - 0.5 * m * dp;
+          if constexpr (dim == 2)
+            sites.push_back({u, 0.});
+          else
+            for (int b = 0; b < m; ++b)
+              {
+                const double v = (b + 0.5) * dp - 0.5 * m * dp;
+                if (u * u + v * v < radius * radius)
+                  sites.push_back({u, v});
+              }
+        }
+      return sites;
+    }
+
+    template std::vector<std::array<double, 2>>
+    inlet_cross_section<2>(double, double);
+    template std::vector<std::array<double, 2>>
+    inlet_cross_section<3>(double, double);
+
     // Inlet cross-sections: the lattice across each inlet, dp apart, within
     // its radius (3D) or its width (2D).
     template <int dim>
@@ -34,25 +61,16 @@ namespace sphcast
                              "inlet radius and direction must be non-zero",
                              "radius > 0");
           const auto t = tangents<dim>(st.n);
-          const int  m = static_cast<int>(std::round(2. * in.radius / dp));
-          if (m < 1)
+          if (static_cast<int>(std::round(2. * in.radius / dp)) < 1)
             throw InputError(file,
                              "Inflow/Inlets",
                              "inlet narrower than one particle spacing",
                              "radius >= dp/2");
-          if constexpr (dim == 2)
-            for (int a = 0; a < m; ++a)
-              st.cross_section.push_back(((a + 0.5) * dp - 0.5 * m * dp) *
-                                         t[0]);
-          else
-            for (int a = 0; a < m; ++a)
-              for (int b = 0; b < m; ++b)
-                {
-                  const double u = (a + 0.5) * dp - 0.5 * m * dp,
-                               v = (b + 0.5) * dp - 0.5 * m * dp;
-                  if (u * u + v * v < in.radius * in.radius)
-                    st.cross_section.push_back(u * t[0] + v * t[1]);
-                }
+          for (const auto &uv : inlet_cross_section<dim>(in.radius, dp))
+            if constexpr (dim == 2)
+              st.cross_section.push_back(uv[0] * t[0]);
+            else
+              st.cross_section.push_back(uv[0] * t[0] + uv[1] * t[1]);
           st.area = st.cross_section.size() * std::pow(dp, dim - 1);
           inlets.push_back(st);
         }

@@ -248,16 +248,31 @@ namespace sphcast
                   ++edge_count[{a, b}];
                 }
             }
-          std::size_t n_bad = 0;
+          std::size_t                   n_bad = 0;
+          std::pair<unsigned, unsigned> first_bad{0, 0};
           for (const auto &e : edge_count)
-            n_bad += e.second != 2;
+            if (e.second != 2 && n_bad++ == 0)
+              first_bad = e.first;
           if (n_bad > 0)
-            throw InputError(input_file,
-                             parameter,
-                             "surface '" + file +
-                               "' is not closed: " + std::to_string(n_bad) +
-                               " edges are not shared by exactly two triangles",
-                             "a closed (watertight) STL surface");
+            {
+              // Where: the middle of the first such edge, for the user to find.
+              std::vector<Vec<dim>> position(vertex_index.size());
+              for (const auto &f : facets)
+                for (int v = 0; v < 3; ++v)
+                  position[vertex_index.at(key(f[v]))] = f[v];
+              const Vec<dim> mid =
+                0.5 * (position[first_bad.first] + position[first_bad.second]);
+              std::ostringstream at;
+              at << "(" << mid[0] << ", " << mid[1] << ", " << mid[2] << ") m";
+              throw InputError(input_file,
+                               parameter,
+                               "surface '" + file +
+                                 "' is not closed: " + std::to_string(n_bad) +
+                                 " edges are not shared by exactly two "
+                                 "triangles, the first at " +
+                                 at.str(),
+                               "a closed (watertight) STL surface");
+            }
         }
       build_buckets();
     }

@@ -186,6 +186,17 @@ namespace sphcast
       unsigned int material  = 0;
     };
 
+    /**
+     * The lattice sites across an inlet of @p radius [m] at spacing @p dp
+     * [m], as offsets (u, v) [m] along the two tangents of its plane (2D:
+     * v = 0, one tangent): m = round(2 radius / dp) sites a side, dp apart
+     * and centred, those strictly within the radius (3D). The inlet emits a
+     * particle from each, so its area is their number times dp^(dim-1).
+     */
+    template <int dim>
+    std::vector<std::array<double, 2>>
+    inlet_cross_section(double radius, double dp);
+
     /// A box of wall particles moving along direction at speed_table.
     struct Piston
     {

@@ -25,6 +25,9 @@ namespace sphcast
     class SurfaceMesh
     {
     public:
+      /// A facet: a triangle's corners (3D), a segment's ends (2D) [m].
+      using Facet = std::array<Vec<dim>, dim>;
+
       /**
        * Load @p file, scale and translate it [m].
        * @param band distance up to which distance() is exact [m]
@@ -66,6 +69,13 @@ namespace sphcast
         return facets.size();
       }
 
+      /// Facet @p i, as loaded (scaled and translated) [m].
+      const Facet &
+      facet(const std::size_t i) const
+      {
+        return facets[i];
+      }
+
       /// Enclosed volume [m^3] (area [m^2] in 2D), by the divergence theorem.
       double
       enclosed_volume() const;
@@ -86,7 +96,6 @@ namespace sphcast
       aligned_lattice_origin(double dp) const;
 
     private:
-      using Facet = std::array<Vec<dim>, dim>;
       std::vector<Facet> facets;
       Vec<dim>           lower_, upper_;
       double             band_;
