@@ -21,25 +21,25 @@ namespace sphcast
 
     namespace
     {
-      /// gmsh is a process-wide singleton: one model per session, finalised
+      /// gmsh is a process-wide singleton: one model at a time, finalised
       /// on every way out.
-      class GmshSession
+      class GmshContext
       {
       public:
-        GmshSession()
+        GmshContext()
         {
           gmsh::initialize();
           gmsh::option::setNumber("General.Terminal", 0);
           gmsh::option::setNumber("General.Verbosity", 1);
           gmsh::model::add("sphcast_prepare");
         }
-        ~GmshSession()
+        ~GmshContext()
         {
           gmsh::finalize();
         }
-        GmshSession(const GmshSession &) = delete;
-        GmshSession &
-        operator=(const GmshSession &) = delete;
+        GmshContext(const GmshContext &) = delete;
+        GmshContext &
+        operator=(const GmshContext &) = delete;
       };
 
       std::string
@@ -248,7 +248,7 @@ namespace sphcast
       const PrepareSettings &s    = settings;
       const std::string     &file = s.input_file;
       PreparedMould          result;
-      GmshSession            session;
+      GmshContext            gmsh_context;
 
       // 1. The part.
       gmsh::vectorpair  part;
