@@ -549,6 +549,8 @@ namespace sphcast
               channel.insert(v);
             }
         }
+      const std::set<int> cavity_pieces_faces =
+        boundary_surfaces(cavity, false);
       std::set<int> chill;
       for (std::size_t i = 0; i < s.chills.size(); ++i)
         {
@@ -571,10 +573,9 @@ namespace sphcast
               own.insert(v);
             }
           const auto own_faces = boundary_surfaces(own, false);
-          const auto cav_faces = boundary_surfaces(cavity, false);
           bool       touches   = false;
           for (const int f : own_faces)
-            touches = touches || cav_faces.count(f) > 0;
+            touches = touches || cavity_pieces_faces.count(f) > 0;
           if (!touches)
             throw InputError(file,
                              s.chills[i].origin,
@@ -756,8 +757,9 @@ namespace sphcast
                                  "valid: " +
                                  defect);
       result.cavity_volume = result.cavity.enclosed_volume();
-      const TriangleSurface inlet_surface(mesh_triangles(inlet), 1e-9 * extent);
-      result.inlet_area       = inlet_surface.area();
+      result.inlet = TriangleSurface(mesh_triangles(inlet), 1e-9 * extent);
+      const TriangleSurface &inlet_surface = result.inlet;
+      result.inlet_area                    = inlet_surface.area();
       result.cavity_wall_area = result.cavity.area() - result.inlet_area;
       Point3 centre{};
       for (std::size_t t = 0; t < inlet_surface.n_triangles(); ++t)

@@ -116,10 +116,11 @@ namespace sphcast
       }
 
       std::string
-      point(const Point3 &p)
+      point(const Point3 &p, const char *separator = ",")
       {
         std::ostringstream s;
-        s << std::setprecision(8) << p[0] << "," << p[1] << "," << p[2];
+        s << std::setprecision(8) << p[0] << separator << p[1] << separator
+          << p[2];
         return s.str();
       }
     } // namespace
@@ -166,29 +167,10 @@ namespace sphcast
       inlet_centre                         = m.inlet_centre;
       inlet_direction                      = {0., 0., 0.};
       inlet_direction[settings.inlet_axis] = -settings.inlet_sign;
-      {
-        // The inlet faces are the cavity's triangles in the inlet plane.
-        std::vector<std::array<Point3, 3>> faces;
-        const double                       plane = m.inlet_centre[s.inlet_axis];
-        for (std::size_t t = 0; t < m.cavity.n_triangles(); ++t)
-          {
-            std::array<Point3, 3> tri;
-            bool                  in_plane = true;
-            for (int k = 0; k < 3; ++k)
-              {
-                tri[k] = m.cavity.vertex(m.cavity.triangle(t)[k]);
-                in_plane =
-                  in_plane && std::abs(tri[k][s.inlet_axis] - plane) <= 1e-9;
-              }
-            if (in_plane)
-              faces.push_back(tri);
-          }
-        // The ladle's stream is narrower than the cup: 0.6 of the inlet's
-        // inscribed radius lands clear of a cup's sloping walls (a stream
-        // to the cup's rim ran up the cone's wall and over the inlet).
-        inlet_radius =
-          0.6 * inscribed_radius(TriangleSurface(faces, 1e-12), inlet_centre);
-      }
+      // The ladle's stream is narrower than the cup: 0.6 of the inlet's
+      // inscribed radius lands clear of a cup's sloping walls (a stream to
+      // the cup's rim ran up the cone's wall and over the inlet).
+      inlet_radius = 0.6 * inscribed_radius(m.inlet, inlet_centre);
       if (!(inlet_radius >= dp))
         throw InputError(s.input_file,
                          "Case/Particle spacing",
@@ -496,11 +478,6 @@ namespace sphcast
       Point3    below = centre, above = centre;
       below[axis] = mould.cavity_box[0][axis] - 0.001;
       above[axis] = mould.cavity_box[1][axis] + 0.001;
-      auto probe  = [](const Point3 &p) {
-        std::ostringstream t;
-        t << std::setprecision(8) << p[0] << ", " << p[1] << ", " << p[2];
-        return t.str();
-      };
       o << "# " << s.case_name << "_cycling: written by `sphcast prepare "
         << s.input_file << "`.\n"
         << "# Die cycling of the prepared die to its periodic state, on the\n"
@@ -522,8 +499,8 @@ namespace sphcast
         << "subsection Mould\n"
         << "  set Initial temperature = 200\n"
         << "  set Cavity boundaries   = cavity\n"
-        << "  set Probes = die_surface_below: " << probe(below)
-        << "; die_surface_above: " << probe(above);
+        << "  set Probes = die_surface_below: " << point(below, ", ")
+        << "; die_surface_above: " << point(above, ", ");
       if (!s.mould_probes.empty())
         o << "; " << s.mould_probes;
       o << "\n";

@@ -20,6 +20,8 @@ namespace sphcast
       /// The cavity surface (part and gating, the inlet included), oriented
       /// outward (normals into the mould), as the SPH walls want it.
       TriangleSurface cavity;
+      /// The inlet's faces (part of `cavity`).
+      TriangleSurface inlet;
       /// Cavity volume and wall area (without the inlet) [m^3], [m^2].
       double cavity_volume = 0., cavity_wall_area = 0.;
       /// The part alone: volume [m^3], area [m^2] and bounding box [m].
