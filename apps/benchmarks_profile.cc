@@ -33,6 +33,10 @@ namespace sphcast
         return "fem_solve";
       if (section == "output")
         return "output";
+      // The fill's indicators (the free surface's history): part of the
+      // step's cost.
+      if (section == "sph_fill_indicators")
+        return "indicators";
       return "other";
     }
 
@@ -42,6 +46,7 @@ namespace sphcast
                                              "heat",
                                              "coupling",
                                              "fem_solve",
+                                             "indicators",
                                              "output",
                                              "other"};
   } // namespace

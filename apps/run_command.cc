@@ -278,6 +278,9 @@ namespace sphcast
         monitor.add_failure_note(checkpoints.failure_note());
       progress.finish(sim.time(), sim.n_steps());
       loop_timer.switch_to(SectionTimer::section("output"));
+      // The surface exposure up to the end (after the checkpoint, which
+      // holds the state a longer run would have had here).
+      problem.simulation().record_free_surface();
       monitor.finish();
       const double wall = monitor.wall_time_before() + progress.elapsed();
       monitor.write_summary(wall);

@@ -244,10 +244,30 @@ namespace sphcast
   RunMonitor<dim>::casting_fields() const
   {
     std::vector<typename ParticleOutput<dim>::Field> f;
+    const auto                                      &p = sim.particles();
+    // The fill's indicators (FreeSurfaceHistory): oxide exposure, and
+    // where fronts met the time (entrapped air) and the front's
+    // temperature (cold shuts). Walls read 0 and NaN.
+    if (const auto *history = sim.free_surface_history())
+      {
+        std::vector<double> exposure(p.n_particles()), meeting(p.n_particles()),
+          meeting_T(p.n_particles());
+        for (std::size_t i = 0; i < p.n_particles(); ++i)
+          {
+            const auto &r = history->record(p.id[i]);
+            exposure[i]   = r.exposure;
+            meeting[i]    = r.meeting_time;
+            meeting_T[i]  = kelvin_to_celsius(r.meeting_temperature);
+          }
+        f.emplace_back("surface_exposure_s", std::move(exposure));
+        f.emplace_back("front_meeting_time_s", std::move(meeting));
+        if (p.heat_enabled)
+          f.emplace_back("front_meeting_temperature_C", std::move(meeting_T));
+      }
     if (!with_solidification)
       return f;
-    const auto &co = problem.heat_module()->solver().casting_outputs();
-    const auto &p  = sim.particles();
+    const std::size_t k0 = f.size();
+    const auto       &co = problem.heat_module()->solver().casting_outputs();
     f.emplace_back("solidification_time_s",
                    std::vector<double>(p.n_particles()));
     f.emplace_back("niyama", std::vector<double>(p.n_particles()));
@@ -259,13 +279,13 @@ namespace sphcast
         // and the inlet buffer of a cavity that starts empty have none.
         if (p.id[i] >= co.n_records())
           {
-            f[0].second[i] = f[1].second[i] = f[2].second[i] = nan;
+            f[k0].second[i] = f[k0 + 1].second[i] = f[k0 + 2].second[i] = nan;
             continue;
           }
-        const auto &r  = co.record(p.id[i]);
-        f[0].second[i] = r.local_solidification_time();
-        f[1].second[i] = r.niyama;
-        f[2].second[i] = r.cooling_rate;
+        const auto &r       = co.record(p.id[i]);
+        f[k0].second[i]     = r.local_solidification_time();
+        f[k0 + 1].second[i] = r.niyama;
+        f[k0 + 2].second[i] = r.cooling_rate;
       }
     return f;
   }
@@ -630,7 +650,43 @@ namespace sphcast
       }
     write_wall_peak_map();
     write_fill_sequence();
+    write_front_meetings();
     out.flush_csv();
+  }
+
+
+
+  template <int dim>
+  void
+  RunMonitor<dim>::write_front_meetings() const
+  {
+    const auto *history = sim.free_surface_history();
+    if (!history)
+      return;
+    std::vector<std::string> columns{"id", "time_s", "x_m", "y_m"};
+    if (dim == 3)
+      columns.push_back("z_m");
+    for (const char *c :
+         {"temperature_C", "solid_fraction", "surface_exposure_s"})
+      columns.push_back(c);
+    std::vector<std::pair<double, std::uint64_t>> order;
+    for (std::uint64_t id = 0; id < history->n_records(); ++id)
+      if (!std::isnan(history->record(id).meeting_time))
+        order.emplace_back(history->record(id).meeting_time, id);
+    std::sort(order.begin(), order.end());
+    CsvSeries csv(out.directory() + "/front_meetings.csv", columns);
+    for (const auto &[t, id] : order)
+      {
+        const auto         &r = history->record(id);
+        std::vector<double> row{static_cast<double>(id), t};
+        for (int d = 0; d < dim; ++d)
+          row.push_back(r.meeting_position[d]);
+        row.push_back(kelvin_to_celsius(r.meeting_temperature));
+        row.push_back(r.meeting_solid_fraction);
+        row.push_back(r.exposure);
+        csv.add_row(row);
+      }
+    csv.flush();
   }
 
 

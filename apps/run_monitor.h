@@ -191,6 +191,11 @@ namespace sphcast
     void
     write_fill_sequence() const;
 
+    /// Write front_meetings.csv: per particle enclosed where fronts met,
+    /// when, where, its temperature, solid fraction and surface exposure.
+    void
+    write_front_meetings() const;
+
     /// Rewrite mould.pvd from the mould records.
     void
     write_mould_collection() const;

@@ -4,6 +4,7 @@
 #include "run_monitor.h"
 
 #include <cmath>
+#include <limits>
 #include <sphcast/common/progress.h>
 #include <sphcast/common/units.h>
 #include <sstream>
@@ -152,6 +153,48 @@ namespace sphcast
                                {"sites_never_filled", empty}};
         else
           s["last_to_fill"] = nullptr;
+      }
+    if (const auto *history = sim.free_surface_history())
+      {
+        // Where fronts met (entrapped air, oxide folded in) and the
+        // coldest meeting (the likeliest cold shut); the longest a melt
+        // particle lay at the free surface (the oldest oxide skin).
+        const double  none         = std::numeric_limits<double>::quiet_NaN();
+        double        exposure_max = 0., first = none, coldest_T = none;
+        std::uint64_t coldest = history->n_records();
+        std::size_t   n_met   = 0;
+        for (std::uint64_t id = 0; id < history->n_records(); ++id)
+          {
+            const auto &r = history->record(id);
+            exposure_max  = std::max(exposure_max, r.exposure);
+            if (std::isnan(r.meeting_time))
+              continue;
+            ++n_met;
+            if (!(first <= r.meeting_time))
+              first = r.meeting_time;
+            if (!std::isnan(r.meeting_temperature) &&
+                !(coldest_T <= r.meeting_temperature))
+              {
+                coldest_T = r.meeting_temperature;
+                coldest   = id;
+              }
+          }
+        nlohmann::json meetings = {{"particles", n_met},
+                                   {"first_time_s", number_or_null(first)},
+                                   {"coldest", nullptr}};
+        if (coldest < history->n_records())
+          {
+            const auto &r       = history->record(coldest);
+            meetings["coldest"] = {
+              {"time_s", r.meeting_time},
+              {"position_m",
+               std::vector<double>(r.meeting_position.x.begin(),
+                                   r.meeting_position.x.end())},
+              {"temperature_C", kelvin_to_celsius(r.meeting_temperature)},
+              {"solid_fraction", number_or_null(r.meeting_solid_fraction)}};
+          }
+        s["front_meetings"]         = meetings;
+        s["surface_exposure_max_s"] = exposure_max;
       }
     s["wall_contacts"] = {{"checks_with_contact", n_wall_contact_checks},
                           {"max_particles", max_wall_contacts},

@@ -25,6 +25,9 @@ RESULTS_DIR/plots/, each only when its inputs exist:
                         the mean over the melt particles of each snapshot)
   casting_maps.png      solidification time and Niyama criterion of the last
                         snapshot (particle fields solidification_time, niyama)
+  fill_indicators.png   the fill's indicators on the last snapshot: time at
+                        the free surface (oxide films), where fronts met
+                        (entrapped air) and how hot they were (cold shuts)
   ledger.png            energy and mass ledger vs time (ledger.csv), one
                         panel per unit
   fill_fraction.png     fill fraction vs time (fill.csv or ledger.csv)
@@ -975,6 +978,22 @@ def plot_solid_fraction(results, out, summary, args):
 
 
 def plot_casting_maps(results, out, summary, args):
+    return plot_particle_maps(results, out, summary, args, (
+        ("solidification_time_s", "Local solidification time [s]", "viridis"),
+        ("solidification_time", "Local solidification time [s]", "viridis"),
+        ("niyama", "Niyama criterion G/√(dT/dt)", "RdYlGn"),
+    ), "casting_maps", "casting criteria")
+
+
+def plot_fill_indicators(results, out, summary, args):
+    return plot_particle_maps(results, out, summary, args, (
+        ("surface_exposure_s", "Time at the free surface [s]", "magma"),
+        ("front_meeting_time_s", "Fronts met [s]", "viridis"),
+        ("front_meeting_temperature_C", "Front temperature where fronts met [°C]", "coolwarm"),
+    ), "fill_indicators", "the fill's indicators")
+
+
+def plot_particle_maps(results, out, summary, args, candidates, stem, what):
     pvd = os.path.join(results, "particles.pvd")
     if not os.path.exists(pvd):
         return None
@@ -982,11 +1001,7 @@ def plot_casting_maps(results, out, summary, args):
     if not records:
         return None
     s = Snapshot(*records[-1])
-    fields = [(n, lab, cmap) for n, lab, cmap in (
-        ("solidification_time_s", "Local solidification time [s]", "viridis"),
-        ("solidification_time", "Local solidification time [s]", "viridis"),
-        ("niyama", "Niyama criterion G/√(dT/dt)", "RdYlGn"),
-    ) if s.vtk.has(n)]
+    fields = [(n, lab, cmap) for n, lab, cmap in candidates if s.vtk.has(n)]
     # sphcast writes solidification_time_s; older outputs the bare name.
     if any(n == "solidification_time_s" for n, _, _ in fields):
         fields = [f for f in fields if f[0] != "solidification_time"]
@@ -1028,13 +1043,19 @@ def plot_casting_maps(results, out, summary, args):
             t += f"\nlast to freeze: {vals.max():.3g} s"
         if name == "niyama" and vals.size:
             t += "\nlow values: shrinkage-porosity risk"
+        if name == "surface_exposure_s" and vals.size:
+            t += "\nthe age of the oxide skin each particle carries"
+        if name == "front_meeting_time_s":
+            t += f"\n{vals.size} particles: entrapped-air risk"
+        if name == "front_meeting_temperature_C" and vals.size:
+            t += f"\ncoldest {vals.min():.4g} °C: cold-shut risk where low"
         if (~ok).any():
             t += f"; {(~ok).sum()} particles without a value (pale)"
         ax.set_title(t)
     extra = plane.describe()
-    fig.suptitle(f"{title_prefix(summary)}casting criteria at t = {s.time:.3g} s"
+    fig.suptitle(f"{title_prefix(summary)}{what} at t = {s.time:.3g} s"
                  + (f" ({extra})" if extra else ""), fontsize=12)
-    out_path = os.path.join(out, "casting_maps.png")
+    out_path = os.path.join(out, stem + ".png")
     fig.savefig(out_path, dpi=args.dpi)
     plt.close(fig)
     return out_path
@@ -1188,7 +1209,10 @@ def plot_fill_fraction(results, out, summary, args):
 
 
 def plot_other_csv(results, out, summary, args):
-    done = {"ledger.csv", "probes.csv", "mould_probes.csv", "fill.csv", "solid_fraction.csv"}
+    # Not time series: maps of places (fill_indicators.png draws the
+    # meetings from the particle fields).
+    done = {"ledger.csv", "probes.csv", "mould_probes.csv", "fill.csv", "solid_fraction.csv",
+            "fill_sequence.csv", "mould_wall_peaks.csv", "front_meetings.csv"}
     made = []
     for name in sorted(os.listdir(results)):
         if not name.endswith(".csv") or name in done:
@@ -1257,7 +1281,7 @@ def main():
     plt.rcParams.update(STYLE)
     made, failed = [], []
     for fn in (plot_fill_sequence, plot_mould_sequence, plot_cooling_curves, plot_probes, plot_solid_fraction,
-               plot_casting_maps, plot_ledger, plot_fill_fraction, plot_other_csv):
+               plot_casting_maps, plot_fill_indicators, plot_ledger, plot_fill_fraction, plot_other_csv):
         try:
             r = fn(results, out, summary, args)
         except Exception as e:  # one broken input should not cost the other plots

@@ -34,6 +34,8 @@ namespace sphcast
 
       set_leak_domain();
       build_fill_sites(file);
+      if (fill_capacity > 0)
+        surface_history = std::make_unique<FreeSurfaceHistory<dim>>();
       wall_viscous_velocity.assign(p.n_particles(), Vec<dim>());
     }
 

@@ -112,6 +112,19 @@ namespace sphcast
         I.check_leaks();
       if (!I.s.probes.empty())
         I.update_probes();
+      if (I.surface_history && flow)
+        {
+          I.motion_since_surface_sample += I.last_max_speed * dt;
+          if (I.motion_since_surface_sample >= 0.5 * I.dp ||
+              std::isnan(I.surface_history->last_sample_time()))
+            {
+              static const unsigned int t_surface =
+                SectionTimer::section("sph_fill_indicators");
+              timer.switch_to(t_surface);
+              I.sample_free_surface();
+              timer.switch_to(t_integrate);
+            }
+        }
       return dt;
     }
 

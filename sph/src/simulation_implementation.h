@@ -22,6 +22,7 @@
 #include <omp.h>
 #include <sphcast/sph/flow/equation_of_state_tait.h>
 #include <sphcast/sph/geometry/scene_geometry.h>
+#include <sphcast/sph/indicators/free_surface_history.h>
 #include <sphcast/sph/kernels/kernel_cubic_spline_monaghan1992.h>
 #include <sphcast/sph/kernels/kernel_wendland1995.h>
 #include <sphcast/sph/probes/probe_set.h>
@@ -218,6 +219,15 @@ namespace sphcast
       /// First time melt covered each site of the fill region [s] (NaN:
       /// not yet), in fill_site's order; empty until the first record.
       std::vector<double> fill_site_time;
+      /// The free surface's history (exposure, front meetings), kept where
+      /// the scene has a fill region; sampled while the melt flows, each
+      /// time it may have moved half a spacing (step()).
+      std::unique_ptr<FreeSurfaceHistory<dim>> surface_history;
+      /// Largest distance the melt may have moved since the last sample
+      /// [m] (state: it decides when the next sample falls).
+      double motion_since_surface_sample = 0.;
+      /// Largest melt or inlet speed of the last flow step [m/s].
+      double last_max_speed = 0.;
 
       /// Which sites of the fill region melt covers now (1), in
       /// fill_site's order (covered_fill_fraction()).
@@ -431,6 +441,13 @@ namespace sphcast
       interior_summation(const Kernel &W);
       void
       update_probes();
+      /// Classify the melt's particles against the free surface and hand
+      /// the sample to surface_history (free_surface_sampling.cc).
+      void
+      sample_free_surface();
+      template <class Kernel>
+      void
+      sample_free_surface(const Kernel &W);
       /// Refuse wall sensors off a wall or facing into it, and gauges
       /// that start or end inside a wall (InputError).
       void

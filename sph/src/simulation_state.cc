@@ -65,6 +65,11 @@ namespace sphcast
                       I.cells_valid ? 1 : 0});
       a.put_reals("sph/probe_arrival", I.arrival);
       a.put_reals("sph/fill_site_time", I.fill_site_time);
+      if (I.surface_history)
+        {
+          I.surface_history->save_state(a, "sph/free_surface/");
+          a.put_real("sph/free_surface/motion", I.motion_since_surface_sample);
+        }
       a.put_integer("sph/n_modules",
                     static_cast<std::int64_t>(I.modules.size()));
       for (std::size_t k = 0; k < I.modules.size(); ++k)
@@ -154,6 +159,11 @@ namespace sphcast
       I.interactions       = static_cast<std::size_t>(counters[1]);
       I.arrival            = a.reals("sph/probe_arrival");
       I.fill_site_time     = a.reals("sph/fill_site_time");
+      if (I.surface_history)
+        {
+          I.surface_history->load_state(a, "sph/free_surface/");
+          I.motion_since_surface_sample = a.real("sph/free_surface/motion");
+        }
 
       for (std::size_t k = 0; k < I.modules.size(); ++k)
         {

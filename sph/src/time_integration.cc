@@ -42,6 +42,7 @@ namespace sphcast
               }
           for (const auto &pi : s.pistons)
             v2 = std::max(v2, std::pow(table_max_abs(pi.speed_table), 2));
+          last_max_speed = std::sqrt(v2);
           // The smallest h of the melt sets the limits (h_min = h0 at fixed
           // h).
           const double h = h_min;

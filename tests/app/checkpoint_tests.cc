@@ -257,8 +257,12 @@ TEST(Restart, KilledCoupledRunContinuesBitwise)
   EXPECT_GT(a.reals("fem/temperature").size(), 0u);
   expect_bitwise_equal(a, b, {"run/wall_time_s", "run/phase_wall_s"});
 
-  for (const char *f :
-       {"ledger.csv", "thermal.csv", "mould_probes.csv", "probes.csv"})
+  for (const char *f : {"ledger.csv",
+                        "thermal.csv",
+                        "mould_probes.csv",
+                        "probes.csv",
+                        "fill_sequence.csv",
+                        "front_meetings.csv"})
     EXPECT_EQ(slurp(dir + "/full/" + f), slurp(part + "/" + f)) << f;
   EXPECT_GT(slurp(part + "/probes.csv").size(), 100u);
   for (const char *f : {"particles.pvd", "mould.pvd"})

@@ -1,5 +1,7 @@
-// The fill sequence (fill_sequence.csv, summary.json last_to_fill): when
-// melt first covers each lattice site of the fill region.
+// The fill's indicators of the run: the fill sequence (fill_sequence.csv,
+// summary.json last_to_fill), when melt first covers each lattice site of
+// the fill region, and the free surface's history (front_meetings.csv,
+// summary.json front_meetings and surface_exposure_max_s).
 #include <cmath>
 #include <command_runner.h>
 #include <fstream>
@@ -29,6 +31,15 @@ namespace
         rows.push_back(v);
       }
     return rows;
+  }
+
+  nlohmann::json
+  read_json(const std::string &path)
+  {
+    std::ifstream     in(path);
+    std::stringstream t;
+    t << in.rdbuf();
+    return nlohmann::json::parse(t.str());
   }
 } // namespace
 
@@ -90,12 +101,7 @@ TEST(FillSequence, BoxFilledFromBelowFillsLastAtTheTop)
   EXPECT_LT(middle, top);
   EXPECT_LT(never, 12u);
 
-  const auto s = nlohmann::json::parse([&] {
-    std::ifstream     in(dir + "/out/summary.json");
-    std::stringstream t;
-    t << in.rdbuf();
-    return t.str();
-  }());
+  const auto s = read_json(dir + "/out/summary.json");
   ASSERT_TRUE(s["last_to_fill"].is_object()) << s.dump(1);
   const auto &last = s["last_to_fill"];
   // A top corner: the level reaches the lid last where its two walls meet.
@@ -110,4 +116,46 @@ TEST(FillSequence, BoxFilledFromBelowFillsLastAtTheTop)
     if (!std::isnan(v[2]))
       latest = std::max(latest, v[2]);
   EXPECT_NEAR(last["time_s"].get<double>(), latest, 1e-9 * latest);
+}
+
+// A level rising quietly up a 10 mm tube, pushed at 0.1 m/s by an inlet
+// across its floor: its surface stays flat and is never folded, so no
+// fronts meet; the particles that ride the surface up are exposed for the
+// whole rise; the meetings' file has its columns and no row.
+TEST(FillSequence, QuietlyRisingLevelFoldsNothing)
+{
+  const std::string dir = fresh_directory("fill_quiet_rise");
+  write_text(dir + "/case.prm",
+             "set Dimension = 2\n"
+             "set Case name = quiet_rise\n"
+             "subsection Time\n  set End time = 0.15\nend\n"
+             "subsection Output\n  set Interval = 0.05\n"
+             "  set Probe interval = 0.005\nend\n"
+             "subsection Geometry\n  set Particle spacing = 0.0005\n"
+             "  set Container boxes = 0,0 : 0.01,0.02\n"
+             "  set Domain = -0.005,-0.005 : 0.015,0.025\nend\n"
+             "subsection Inflow\n  set Inlets = 0.005,0 : 0,1 : 0.0045\n"
+             "  set Speed table = 0:0.1\nend\n"
+             "subsection Flow\n  set Enabled = true\nend\n"
+             "subsection Probes\n  set Fill region = 0,0 : 0.01,0.02\nend\n");
+  const auto r = run_sphcast("run case.prm --output out", dir);
+  ASSERT_EQ(r.exit_status, 0) << r.out << r.err;
+  std::string header;
+  const auto  rows = read_rows(dir + "/out/front_meetings.csv", header);
+  EXPECT_EQ(header,
+            "id,time_s,x_m,y_m,temperature_C,solid_fraction,"
+            "surface_exposure_s");
+  EXPECT_TRUE(rows.empty()) << rows.size() << " meetings";
+  const auto s = read_json(dir + "/out/summary.json");
+  ASSERT_TRUE(s["front_meetings"].is_object()) << s.dump(1);
+  EXPECT_EQ(s["front_meetings"]["particles"].get<std::size_t>(), 0u);
+  EXPECT_TRUE(s["front_meetings"]["first_time_s"].is_null());
+  EXPECT_TRUE(s["front_meetings"]["coldest"].is_null());
+  const double exposed = s["surface_exposure_max_s"].get<double>();
+  std::printf("quiet rise: %zu meetings; longest at the surface %.4f s of "
+              "0.15 s\n",
+              rows.size(),
+              exposed);
+  EXPECT_GT(exposed, 0.9 * 0.15);
+  EXPECT_LE(exposed, 0.15 + 1e-12);
 }

@@ -9,6 +9,7 @@
 #include <sphcast/sph/heat/heat_physics_module.h>
 #include <sphcast/sph/simulation.h>
 #include <sphcast/verification/flow_reference_scenes.h>
+#include <sphcast/verification/heat_reference_scenes.h>
 
 using namespace sphcast::sph;
 
@@ -44,24 +45,8 @@ namespace
   HeatSettings
   mushy_melt(const double T0)
   {
-    HeatSettings heat;
-    heat.enabled                    = true;
-    heat.initial_temperature        = T0;
-    heat.melt.name                  = "constant";
-    heat.melt.density               = rho0;
-    heat.melt.conductivity          = ThermalPropertyTable(1.);
-    heat.melt.specific_heat         = ThermalPropertyTable(1000.);
-    heat.melt.viscosity             = ThermalPropertyTable(mu_liquid);
-    heat.wall.type                  = ThermalWallType::adiabatic;
-    auto &sol                       = heat.solidification;
-    sol.enabled                     = true;
-    sol.solidus_temperature         = 500.;
-    sol.liquidus_temperature        = 600.;
-    sol.solvent_melting_temperature = 700.;
-    sol.model                       = SolidFractionModel::lever_rule;
-    sol.freeze_at_coherency         = false;
-    sol.viscosity_model = MushyViscosityModel::krieger_dougherty1959;
-    return heat;
+    return reference::mushy_melt_settings(
+      rho0, mu_liquid, T0, MushyViscosityModel::krieger_dougherty1959);
   }
 
   /// Relative L2 error of u_x against Poiseuille at nu.

@@ -23,6 +23,29 @@ namespace sphcast
       }
 
       HeatSettings
+      mushy_melt_settings(const double              rho,
+                          const double              mu,
+                          const double              T0,
+                          const MushyViscosityModel viscosity)
+      {
+        HeatSettings heat;
+        heat.enabled                    = true;
+        heat.initial_temperature        = T0;
+        heat.melt                       = constant_material(rho, 1., 1000.);
+        heat.melt.viscosity             = ThermalPropertyTable(mu);
+        heat.wall.type                  = ThermalWallType::adiabatic;
+        auto &sol                       = heat.solidification;
+        sol.enabled                     = true;
+        sol.solidus_temperature         = 500.;
+        sol.liquidus_temperature        = 600.;
+        sol.solvent_melting_temperature = 700.;
+        sol.model                       = SolidFractionModel::lever_rule;
+        sol.freeze_at_coherency         = false;
+        sol.viscosity_model             = viscosity;
+        return heat;
+      }
+
+      HeatSettings
       slab_settings(const double T0, const double T_w)
       {
         HeatSettings s;

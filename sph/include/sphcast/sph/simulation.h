@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <memory>
 #include <sphcast/common/state_archive.h>
+#include <sphcast/sph/indicators/free_surface_history.h>
 #include <sphcast/sph/neighbour_search.h>
 #include <sphcast/sph/particles.h>
 #include <sphcast/sph/physics_module.h>
@@ -136,6 +137,25 @@ namespace sphcast
       /// The fill sequence recorded so far (record_fill_times()).
       FillSequence
       fill_sequence() const;
+
+      /**
+       * The free surface's history: each particle's time at the free
+       * surface and where and how hot it was when fronts of melt met and
+       * enclosed it (FreeSurfaceHistory). Kept where the scene has a fill
+       * region (`Probes/Fill region`), sampled after every step in which
+       * the melt may have moved half a particle spacing since the last
+       * sample; nullptr without a fill region.
+       */
+      const FreeSurfaceHistory<dim> *
+      free_surface_history() const;
+
+      /**
+       * Sample the free surface now (while the melt flows), so that the
+       * exposure counts up to this time; the run calls it before its final
+       * outputs. Does nothing without a fill region.
+       */
+      void
+      record_free_surface();
 
       /**
        * Names of the terms that ran in the last step (or will run, before

@@ -260,6 +260,20 @@ namespace sphcast
       MeltProperties
       constant_material(double rho, double k, double c);
 
+      /**
+       * A mushy melt of constant properties (density @p rho [kg/m^3],
+       * 1 W/(m K), 1000 J/(kg K), viscosity @p mu [Pa s]) at @p T0 [K],
+       * solidifying between 500 K and 600 K by the lever rule with the
+       * solvent melting at 700 K (f_s = 2 (600 - T)/(700 - T)), not frozen
+       * at coherency, mushy viscosity by @p viscosity, adiabatic walls: a
+       * uniform temperature stays put, and so do f_s and the viscosity.
+       */
+      HeatSettings
+      mushy_melt_settings(double              rho,
+                          double              mu,
+                          double              T0,
+                          MushyViscosityModel viscosity);
+
       /// The slab's heat settings: constant material (2500 kg/m^3,
       /// 100 W/(m K), 1000 J/(kg K)) at @p T0 [K], walls held at @p T_w [K].
       HeatSettings
