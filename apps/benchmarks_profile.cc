@@ -27,7 +27,7 @@ namespace sphcast
       // The melt-mould pair heat (an SPH module) and the exchange around
       // it (sampling the mould, state, ledger).
       if (section.rfind("module:coupling", 0) == 0 ||
-          section == "coupling_exchange")
+          section == "coupling_exchange" || section == "coupling_response")
         return "coupling";
       if (section == "fem_solve")
         return "fem_solve";

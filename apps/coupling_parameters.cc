@@ -33,14 +33,12 @@ namespace sphcast
       "melt-mould loop (docs/model.md, Sub-stepping); a number 1-100000 "
       "fixes K.");
     prm.declare_entry("Maximum sub-steps",
-                      "100",
+                      "0",
                       Integer(0, 100000),
                       "With Sub-steps = auto: a bound on the K chosen [-] "
-                      "(0: none). The stiffness bounds K while the melt "
-                      "flows and at rest with the implicit heat step; at "
-                      "rest with the explicit heat step a long staggered "
-                      "step can still overshoot where the melt starts to "
-                      "freeze (docs/model.md, Sub-stepping).");
+                      "(0: none, the default; the error estimate, the "
+                      "loop's stiffness and the redo of a step far off its "
+                      "tolerance choose K, docs/model.md, Sub-stepping).");
     prm.declare_entry(
       "Interface tolerance",
       "0.005",

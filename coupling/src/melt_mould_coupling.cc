@@ -278,13 +278,18 @@ namespace sphcast
       const std::vector<double> T_wall = mould.interface_temperatures();
       const bool adaptive = settings.sph_steps_per_coupling_step == 0;
 
-      // While the melt flows, a step may bring the first contact of a
-      // cavity wall at a K chosen before it (a K grown while no melt
-      // touched the mould, or against walls already warm): such a step,
-      // with an error far above the tolerance, is redone from a snapshot
-      // with the K its own estimate asks for. At rest no contact appears,
-      // K grows at most twofold a step and the estimate (second order in
-      // the step) can rise at most fourfold: no step is redone.
+      // A step may bring what the K chosen before it could not foresee:
+      // while the melt flows, the first contact of a cavity wall (a K grown
+      // while no melt touched the mould, or against walls already warm);
+      // at rest with the explicit heat step, the melt beginning to freeze
+      // at the wall, whose latent heat then flows for the whole step at
+      // the temperature the melt saw at its start (without a bound on K,
+      // 1 482 SPH steps of 9 ms in the main case: a mould corner went to
+      // 825 degC under a 700 degC melt). Such a step, with an error far
+      // above the tolerance, is redone from a snapshot with the K its own
+      // estimate asks for. With the implicit heat step at rest a coupling
+      // step is one heat step whose length the estimate holds, and no step
+      // is redone.
       //
       // With the scheme chosen by stiffness, a staggered step that turns
       // out stiff (sigma > 1: the first step, or one longer than the last
@@ -312,7 +317,7 @@ namespace sphcast
             last_step_length :
           double(current_sub_steps) / double(std::max(1u, last_steps_taken));
       const bool automatic = settings.scheme == CouplingScheme::automatic;
-      const bool may_redo  = adaptive && melt_flows();
+      const bool may_redo  = adaptive && !by_length;
       const bool may_turn_stiff =
         automatic && adaptive && !current_implicit &&
         (last_change.empty() || last_sigma * planned_ratio >= 0.5);
@@ -654,7 +659,11 @@ namespace sphcast
       if (!(G_total > 0.) || !(G_melt > 0.) || !(dt > 0.))
         return 0.;
       const std::vector<double> G_point = collect_interface_heat(p, G);
-      const std::vector<double> z       = mould.sample_response(G_point);
+      // sigma is compared with 1/2 and 1/4: the response to 1e-4 of the
+      // load (AMG-CG, 3-5 iterations fewer than the step's 1e-10) changes
+      // it far below that.
+      SectionTimer::Scope       timer("coupling_response");
+      const std::vector<double> z = mould.sample_response(G_point, 1e-4);
       if (z.size() != G_sample.size())
         return 0.;
       double zG = 0.;

@@ -277,14 +277,15 @@ namespace sphcast
 
     template <int dim>
     std::vector<double>
-    MouldSolver<dim>::sample_response(const std::vector<double> &heat_joules)
+    MouldSolver<dim>::sample_response(const std::vector<double> &heat_joules,
+                                      const double relative_tolerance)
     {
       AssertThrow(heat_joules.size() == impl->if_points.size(),
                   ExcMessage(
                     "sample_response: " + std::to_string(heat_joules.size()) +
                     " values for " + std::to_string(impl->if_points.size()) +
                     " interface points"));
-      return impl->response_at_samples(heat_joules);
+      return impl->response_at_samples(heat_joules, relative_tolerance);
     }
 
 

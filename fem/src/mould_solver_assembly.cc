@@ -264,7 +264,8 @@ namespace sphcast
     MouldSolver<dim>::Impl::solve(const MatrixType &A,
                                   VectorType       &x,
                                   const VectorType &b,
-                                  const bool        rebuild_amg)
+                                  const bool        rebuild_amg,
+                                  const double      relative_tolerance)
     {
       if (rebuild_amg || !amg)
         {
@@ -281,7 +282,10 @@ namespace sphcast
       // deal.II's CG rather than PETSc's: PETSc's CG tests the
       // preconditioned residual, whose units (K) differ from those of the
       // right-hand side (J), so a relative tolerance on it means nothing.
-      SolverControl        control(5000, settings.linear_tolerance * norm);
+      const double         tolerance = relative_tolerance > 0. ?
+                                         relative_tolerance :
+                                         settings.linear_tolerance;
+      SolverControl        control(5000, tolerance * norm);
       SolverCG<VectorType> cg(control);
       cg.solve(A, x, b, *amg);
       return control.last_step();
@@ -363,7 +367,8 @@ namespace sphcast
   MouldSolver<dim>::Impl::solve(const MatrixType &,                         \
                                 VectorType &,                               \
                                 const VectorType &,                         \
-                                const bool);                                \
+                                const bool,                                 \
+                                const double);                              \
   template double                                                           \
   MouldSolver<dim>::Impl::stored_energy(const VectorType &) const;          \
   template double                                                           \

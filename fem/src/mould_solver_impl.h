@@ -305,7 +305,8 @@ namespace sphcast
       solve(const internal::MatrixType &A,
             internal::VectorType       &x,
             const internal::VectorType &b,
-            const bool                  rebuild_amg);
+            const bool                  rebuild_amg,
+            double                      relative_tolerance = 0.);
 
       /// The integral of rho e(T) at the mass quadrature [J].
       double
@@ -325,7 +326,8 @@ namespace sphcast
 
       /// MouldSolver::sample_response().
       std::vector<double>
-      response_at_samples(const std::vector<double> &heat_joules);
+      response_at_samples(const std::vector<double> &heat_joules,
+                          double                     relative_tolerance);
 
       /// One theta step of @p dt [s], iterated to convergence for nonlinear
       /// materials or radiation; updates the heat accumulators.

@@ -88,7 +88,8 @@ namespace sphcast
     template <int dim>
     std::vector<double>
     MouldSolver<dim>::Impl::response_at_samples(
-      const std::vector<double> &heat_joules)
+      const std::vector<double> &heat_joules,
+      const double               relative_tolerance)
     {
       // The last theta step's matrix is the Jacobian of its residual in
       // joules: solved for a load of joules it gives kelvin. ARKODE keeps
@@ -122,7 +123,7 @@ namespace sphcast
           }
       rhs.compress(VectorOperation::add);
       VectorType response(owned, comm);
-      solve(matrix, response, rhs, false);
+      solve(matrix, response, rhs, false, relative_tolerance);
       homogeneous.distribute(response);
       VectorType field(owned, relevant, comm);
       field = response;
@@ -426,7 +427,8 @@ namespace sphcast
 #define SPHCAST_INSTANTIATE(dim)                                                \
   template void MouldSolver<dim>::Impl::advance_theta(const double);            \
   template std::vector<double>                                                  \
-  MouldSolver<dim>::Impl::response_at_samples(const std::vector<double> &);     \
+  MouldSolver<dim>::Impl::response_at_samples(const std::vector<double> &,      \
+                                              const double);                    \
   template void MouldSolver<dim>::Impl::advance_arkode(const double);           \
   template void MouldSolver<dim>::Impl::build_arkode();                         \
   template VectorType                                                           \

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <gtest/gtest.h>
 #include <sphcast/common/state_archive.h>
 #include <sphcast/fem/mould_solver.h>
@@ -110,6 +111,18 @@ TEST(MouldResponse, IsTheStepsAnswerToTheLoadAlone)
   // dQ / (rho c sqrt(alpha dt)) = 5.6 K; CG stops at 1e-13 of the load.
   EXPECT_GT(largest, 1.);
   EXPECT_LT(worst, 1e-9 * largest);
+  // The coupling's solve, stopped at 1e-4 of the load: its stiffness
+  // needs a few digits.
+  const auto coarse = solver.sample_response(dQ, 1e-4);
+  ASSERT_EQ(coarse.size(), response.size());
+  double coarse_worst = 0.;
+  for (std::size_t s = 0; s < response.size(); ++s)
+    coarse_worst = std::max(coarse_worst, std::abs(coarse[s] - response[s]));
+  std::printf("response: largest %.4f K; stopped at 1e-4 of the load, off "
+              "by %.2e of it\n",
+              largest,
+              coarse_worst / largest);
+  EXPECT_LT(coarse_worst, 1e-3 * largest);
   // Samples under the load answer most, the nearest the surface more than
   // those deeper; samples 10 mm to the side hardly at all.
   const auto at = [&](const double x, const unsigned int row) {

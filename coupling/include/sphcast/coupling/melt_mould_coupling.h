@@ -56,9 +56,10 @@ namespace sphcast
        * that is given (MeltMouldCoupling).
        */
       unsigned int sph_steps_per_coupling_step = 0;
-      /// Largest K the error control may choose [-]; 0: no bound but its
-      /// own.
-      unsigned int max_sph_steps_per_coupling_step = 100;
+      /// Largest K the error control may choose [-]; 0 (the default): no
+      /// bound but its own (the estimate, the loop's stiffness, the step's
+      /// ends, the redo of a step far off its tolerance).
+      unsigned int max_sph_steps_per_coupling_step = 0;
       /// The most SPH steps a coupling step takes: the fixed K, or the
       /// bound on the error control's (0: none).
       unsigned int

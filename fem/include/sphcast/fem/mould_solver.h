@@ -178,12 +178,15 @@ namespace sphcast
        * its AMG preconditioner reused) solved for that load alone, every
        * other boundary condition homogeneous. The coupling measures with it
        * how strongly the mould answers the melt within one coupling step
-       * (docs/model.md, Sub-stepping). Empty with ARKODE, before the first
-       * step and after a restart or a refinement, until the next step.
-       * Collective.
+       * (docs/model.md, Sub-stepping). CG stops at @p relative_tolerance of
+       * the load's norm (0: the solver's own `Linear tolerance`); the
+       * coupling needs the response to a few digits only. Empty with
+       * ARKODE, before the first step and after a restart or a refinement,
+       * until the next step. Collective.
        */
       std::vector<double>
-      sample_response(const std::vector<double> &heat_joules);
+      sample_response(const std::vector<double> &heat_joules,
+                      double                     relative_tolerance = 0.);
 
       // --- probes and output ---
 
