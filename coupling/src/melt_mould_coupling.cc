@@ -130,6 +130,23 @@ namespace sphcast
       sample_of_id.assign(max_id + 1, -1);
       for (std::size_t s = 0; s < wall_ids.size(); ++s)
         sample_of_id[wall_ids[s]] = static_cast<long>(s);
+      {
+        std::vector<sph::Vec<dim>> x(samples.size());
+        for (std::size_t s = 0; s < samples.size(); ++s)
+          for (int d = 0; d < dim; ++d)
+            x[s][d] = samples[s][d];
+        std::array<bool, dim> periodic;
+        for (int d = 0; d < dim; ++d)
+          periodic[d] = sim.cell_list().is_periodic(d);
+        footprints =
+          std::make_unique<InterfaceFootprints<dim>>(x,
+                                                     interface_point_of_sample,
+                                                     points,
+                                                     weights,
+                                                     dp,
+                                                     periodic,
+                                                     sim.domain());
+      }
 
       if (n_other_walls > 0)
         {
@@ -244,7 +261,7 @@ namespace sphcast
         {
           const long s = sample_of(p, i);
           if (s >= 0)
-            q[interface_point_of_sample[s]] += per_particle[i];
+            footprints->spread(s, per_particle[i], q);
         }
       return q;
     }

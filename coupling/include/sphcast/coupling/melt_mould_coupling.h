@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <sphcast/coupling/energy_ledger.h>
+#include <sphcast/coupling/interface_footprints.h>
 #include <sphcast/coupling/mould_wall_exchange.h>
 #include <sphcast/fem/mould_solver.h>
 #include <sphcast/sph/heat/heat_physics_module.h>
@@ -380,8 +381,10 @@ namespace sphcast
       std::vector<std::uint64_t> wall_ids;
       /// Sample index of each particle id (or -1).
       std::vector<long> sample_of_id;
-      /// Interface point each sample deposits into.
+      /// Interface point nearest to each sample.
       std::vector<unsigned int> interface_point_of_sample;
+      /// The interface points each sample's heat is spread over.
+      std::unique_ptr<InterfaceFootprints<dim>> footprints;
       /// Surface normal (into the cavity) at each sample.
       std::vector<sph::Vec<dim>> normal_of_sample;
 
