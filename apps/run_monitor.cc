@@ -683,7 +683,7 @@ namespace sphcast
           row.push_back(r.meeting_position[d]);
         row.push_back(kelvin_to_celsius(r.meeting_temperature));
         row.push_back(r.meeting_solid_fraction);
-        row.push_back(r.exposure);
+        row.push_back(r.meeting_exposure);
         csv.add_row(row);
       }
     csv.flush();

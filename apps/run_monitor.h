@@ -192,7 +192,8 @@ namespace sphcast
     write_fill_sequence() const;
 
     /// Write front_meetings.csv: per particle enclosed where fronts met,
-    /// when, where, its temperature, solid fraction and surface exposure.
+    /// when, where, and its temperature, solid fraction and time at the
+    /// free surface then.
     void
     write_front_meetings() const;
 

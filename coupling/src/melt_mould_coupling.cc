@@ -344,11 +344,16 @@ namespace sphcast
       double dt = 0.;
       for (unsigned int attempt = 0;; ++attempt)
         {
-          const bool implicit         = current_implicit;
+          const bool implicit = current_implicit;
+          // A redone step is shorter: its midpoint lies nearer the start.
+          const double ratio          = attempt == 0 || by_length ?
+                                          planned_ratio :
+                                          double(current_sub_steps) /
+                                   double(std::max(1u, last_steps_taken));
           dt                          = advance_scheme(implicit,
                               current_sub_steps,
                               adaptive && !implicit ?
-                                                         predicted_midpoint(T, planned_ratio) :
+                                                         predicted_midpoint(T, ratio) :
                                                          T,
                               k,
                               start);

@@ -56,6 +56,7 @@ namespace sphcast
                   r.meeting_position       = s.position;
                   r.meeting_temperature    = s.temperature;
                   r.meeting_solid_fraction = s.solid_fraction;
+                  r.meeting_exposure       = r.exposure;
                 }
             }
         }
@@ -94,13 +95,14 @@ namespace sphcast
     }
 
     // Per record: exposure, meeting time, position (dim), temperature,
-    // solid fraction, normal (dim), then the three flags as 0/1.
+    // solid fraction, exposure at the meeting, normal (dim), then the three
+    // flags as 0/1.
     template <int dim>
     void
     FreeSurfaceHistory<dim>::save_state(StateArchive      &archive,
                                         const std::string &prefix) const
     {
-      constexpr std::size_t w = 7 + 2 * dim;
+      constexpr std::size_t w = 8 + 2 * dim;
       std::vector<double>   v;
       v.reserve(w * records.size());
       for (const Record &r : records)
@@ -111,6 +113,7 @@ namespace sphcast
             v.push_back(r.meeting_position[d]);
           v.push_back(r.meeting_temperature);
           v.push_back(r.meeting_solid_fraction);
+          v.push_back(r.meeting_exposure);
           for (int d = 0; d < dim; ++d)
             v.push_back(r.normal[d]);
           v.push_back(r.at_surface);
@@ -126,7 +129,7 @@ namespace sphcast
     FreeSurfaceHistory<dim>::load_state(const StateArchive &archive,
                                         const std::string  &prefix)
     {
-      constexpr std::size_t      w = 7 + 2 * dim;
+      constexpr std::size_t      w = 8 + 2 * dim;
       const std::vector<double> &v = archive.reals(prefix + "records");
       if (v.size() % w != 0)
         throw std::runtime_error("the saved free-surface history is damaged");
@@ -141,6 +144,7 @@ namespace sphcast
             r.meeting_position[d] = *x++;
           r.meeting_temperature    = *x++;
           r.meeting_solid_fraction = *x++;
+          r.meeting_exposure       = *x++;
           for (int d = 0; d < dim; ++d)
             r.normal[d] = *x++;
           r.at_surface      = *x++ != 0.;

@@ -96,7 +96,8 @@ namespace sphcast
 
       // The open particles no longer at the surface: enclosed when no
       // particle within the support is at the surface; a meeting when melt
-      // ahead of the last normal was itself at the surface facing back.
+      // ahead of the last normal, flowing or frozen, was itself at the
+      // surface facing back.
       std::vector<char> enclosed(n, 0), met(n, 0);
 #pragma omp parallel for num_threads(n_threads) schedule(static)
       for (std::size_t i = 0; i < n; ++i)
@@ -120,6 +121,22 @@ namespace sphcast
                   dot(ri.normal, rj.normal) < opposed_cosine)
                 opposed = true;
             });
+          // A front may also meet melt that froze at its own surface: the
+          // cold shut proper.
+          if (closed && !opposed)
+            cells.for_each_neighbour_in_group(
+              i,
+              boundary_cell_group,
+              x,
+              support,
+              [&](const std::size_t j, const Vec<dim> &r, const double) {
+                if (p.kind[j] != ParticleKind::frozen)
+                  return;
+                const auto &rj = H.record(p.id[j]);
+                if (rj.ever_at_surface && dot(r, ri.normal) < 0. &&
+                    dot(ri.normal, rj.normal) < opposed_cosine)
+                  opposed = true;
+              });
           enclosed[i] = closed;
           met[i]      = closed && opposed;
         }

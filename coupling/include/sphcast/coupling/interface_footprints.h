@@ -24,9 +24,10 @@ namespace sphcast
      * nearest to the interface point nearest to it. The shares are the
      * points' quadrature weights over the footprint's: a column's heat
      * is spread as a flux, and the shares of every particle sum to one
-     * (nothing is lost or made). A particle whose footprint holds no point
-     * (the mould's faces coarser than the particle spacing) deposits at
-     * its nearest point, as does one with no point within two spacings.
+     * (nothing is lost or made). A column that owns no point (the mould's
+     * faces coarser than the particle spacing) deposits into the footprint
+     * of the column owning its nearest point; a particle whose nearest
+     * point has no particle within two spacings deposits at that point.
      *
      * Heat put on the nearest point alone piles a spacing's worth of heat
      * onto one quadrature point where the faces are finer than the spacing:
@@ -83,8 +84,8 @@ namespace sphcast
           per_point[point[k]] += value * share[k];
       }
 
-      /// Number of particles whose footprint held no interface point (they
-      /// deposit at their nearest point).
+      /// Number of particles whose nearest interface point has no particle
+      /// within two spacings (they deposit at that point).
       std::size_t
       n_without_footprint() const
       {

@@ -57,6 +57,9 @@ namespace sphcast
         /// Its solid fraction then [-]; NaN without solidification.
         double meeting_solid_fraction =
           std::numeric_limits<double>::quiet_NaN();
+        /// Its time at the free surface until then [s]: the age of the
+        /// film folded in.
+        double meeting_exposure = std::numeric_limits<double>::quiet_NaN();
         /// Outward unit normal at its last sample at the free surface.
         Vec<dim> normal;
         /// At the free surface at the last sample.
