@@ -327,33 +327,33 @@ namespace sphcast
         }
       else
         thermal->set_step_limit(std::numeric_limits<double>::infinity());
-      const double planned_ratio =
-        by_length && last_step_length > 0. ?
-          std::min(step_length_limit,
-                   thermal->planned_implicit_step(sim.particles())) /
-            last_step_length :
-          double(current_sub_steps) / double(std::max(1u, last_steps_taken));
+      // The coming step's length over the last one's, for the predictor
+      // and the stiffness projected to it; a redone step is shorter, so
+      // its midpoint lies nearer the start.
+      auto planned_ratio = [&] {
+        return by_length && last_step_length > 0. ?
+                 std::min(step_length_limit,
+                          thermal->planned_implicit_step(sim.particles())) /
+                   last_step_length :
+                 double(current_sub_steps) /
+                   double(std::max(1u, last_steps_taken));
+      };
       const bool automatic = settings.scheme == CouplingScheme::automatic;
       const bool may_redo  = adaptive && !by_length;
       const bool may_turn_stiff =
         automatic && adaptive && !current_implicit &&
-        (last_change.empty() || last_sigma * planned_ratio >= 0.5);
+        (last_change.empty() || last_sigma * planned_ratio() >= 0.5);
       StateArchive start;
       if (current_implicit || may_redo || may_turn_stiff)
         save_snapshot(start);
       double dt = 0.;
       for (unsigned int attempt = 0;; ++attempt)
         {
-          const bool implicit = current_implicit;
-          // A redone step is shorter: its midpoint lies nearer the start.
-          const double ratio          = attempt == 0 || by_length ?
-                                          planned_ratio :
-                                          double(current_sub_steps) /
-                                   double(std::max(1u, last_steps_taken));
+          const bool implicit         = current_implicit;
           dt                          = advance_scheme(implicit,
                               current_sub_steps,
                               adaptive && !implicit ?
-                                                         predicted_midpoint(T, ratio) :
+                                                         predicted_midpoint(T, planned_ratio()) :
                                                          T,
                               k,
                               start);
