@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -53,11 +54,17 @@ namespace sphcast
       return r;
     }
 
-    /// A fresh, empty directory for one test.
+    /// A fresh, empty directory for one test: @p name under a folder named
+    /// after the running test, so that tests ctest runs side by side never
+    /// share (and remove) each other's files.
     inline std::string
     fresh_directory(const std::string &name)
     {
-      const std::string d = std::string(SPHCAST_TEST_OUTPUT_DIR) + "/" + name;
+      std::string d = std::string(SPHCAST_TEST_OUTPUT_DIR);
+      if (const auto *test =
+            ::testing::UnitTest::GetInstance()->current_test_info())
+        d += std::string("/") + test->test_suite_name() + "." + test->name();
+      d += "/" + name;
       std::filesystem::remove_all(d);
       std::filesystem::create_directories(d);
       return d;
