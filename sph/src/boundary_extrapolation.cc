@@ -40,7 +40,12 @@ namespace sphcast
                         b_end   = cells.group_range(1).second;
       if constexpr (Wall::extrapolates)
         cells.mark_cells_near_group(fluid_cell_group, cells_near_fluid);
-#pragma omp parallel for num_threads(n_threads) schedule(static)
+        // Chunks dealt to the threads in turn: the wetted walls, which do all
+        // the work, lie in a few runs of the cell order (a tank's floor comes
+        // first), so two contiguous halves leave one thread waiting for the
+        // other. Each particle writes only its own fields: the result does not
+        // depend on the schedule.
+#pragma omp parallel for num_threads(n_threads) schedule(static, 1024)
       for (std::size_t k = b_begin; k < b_end; ++k)
         {
           const std::size_t          w = sorted[k];

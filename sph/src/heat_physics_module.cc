@@ -116,7 +116,12 @@ namespace sphcast
         return false;
       const Particles<dim> &p     = ctx.particles;
       double                v2max = 0.;
-      for (std::size_t i = 0; i < p.n_particles(); ++i)
+      const std::ptrdiff_t  n     = p.n_particles();
+      const int             team  = thermal->team_size(n);
+#pragma omp parallel for num_threads(team) if (team > 1) schedule(static) \
+  reduction(max                                                           \
+            : v2max)
+      for (std::ptrdiff_t i = 0; i < n; ++i)
         if (p.kind[i] == ParticleKind::fluid ||
             p.kind[i] == ParticleKind::inlet)
           v2max = std::max(v2max, norm_square(p.velocity[i]));
@@ -149,7 +154,12 @@ namespace sphcast
       // particle in the mushy zone resists shear before it freezes.
       if (particles.viscosity.empty())
         return;
-      for (std::size_t i = 0; i < particles.n_particles(); ++i)
+      // In parallel: a serial pass over all particles every step is a share
+      // of the step that a second thread cannot take.
+      const std::ptrdiff_t n    = particles.n_particles();
+      const int            team = thermal->team_size(n);
+#pragma omp parallel for num_threads(team) if (team > 1) schedule(static)
+      for (std::ptrdiff_t i = 0; i < n; ++i)
         if (particles.kind[i] == ParticleKind::fluid ||
             particles.kind[i] == ParticleKind::inlet)
           particles.viscosity[i] = thermal->viscosity(particles, i);
@@ -202,10 +212,15 @@ namespace sphcast
     void
     HeatPhysicsModule<dim>::cache_energy(const Particles<dim> &particles)
     {
-      energy_by_index.assign(particles.n_particles(), 0.);
-      for (std::size_t i = 0; i < particles.n_particles(); ++i)
-        if (thermal->role(particles, i) == ThermalRole::active)
-          energy_by_index[i] = particles.mass[i] * particles.enthalpy[i];
+      const std::ptrdiff_t n = particles.n_particles();
+      energy_by_index.resize(n);
+      const int team = thermal->team_size(n);
+#pragma omp parallel for num_threads(team) if (team > 1) schedule(static)
+      for (std::ptrdiff_t i = 0; i < n; ++i)
+        energy_by_index[i] =
+          thermal->role(particles, i) == ThermalRole::active ?
+            particles.mass[i] * particles.enthalpy[i] :
+            0.;
     }
 
 

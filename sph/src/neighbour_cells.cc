@@ -38,10 +38,15 @@ namespace sphcast
           h_min   = h_low;
           support = 2. * h_max;
         }
-      cells.build(p.position, support, 2, [this](const std::size_t i) {
-        return p.kind[i] == ParticleKind::fluid ? fluid_cell_group :
-                                                  boundary_cell_group;
-      });
+      cells.build(
+        p.position,
+        support,
+        2,
+        [this](const std::size_t i) {
+          return p.kind[i] == ParticleKind::fluid ? fluid_cell_group :
+                                                    boundary_cell_group;
+        },
+        n_threads);
       cells_valid = true;
     }
 

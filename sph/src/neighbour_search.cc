@@ -27,7 +27,8 @@ namespace sphcast
     template <int dim>
     std::size_t
     CellList<dim>::make_grid(const std::vector<Vec<dim>> &x,
-                             const double                 cell_size)
+                             const double                 cell_size,
+                             const unsigned int           n_threads)
     {
       if (!(cell_size > 0.))
         throw std::invalid_argument("CellList::build: cell size must be > 0");
@@ -44,12 +45,28 @@ namespace sphcast
           lower[d] = std::numeric_limits<double>::max();
           upper[d] = std::numeric_limits<double>::lowest();
         }
-      for (const auto &p : x)
+      // The bounding box: min and max do not depend on the order, so the
+      // threads' boxes merge into the same box for any thread count.
+      const std::ptrdiff_t n_x = x.size();
+#pragma omp parallel num_threads(n_threads) if (n_threads > 1)
+      {
+        std::array<double, dim> lo, hi;
+        lo.fill(std::numeric_limits<double>::max());
+        hi.fill(std::numeric_limits<double>::lowest());
+#pragma omp for schedule(static) nowait
+        for (std::ptrdiff_t i = 0; i < n_x; ++i)
+          for (int d = 0; d < dim; ++d)
+            {
+              lo[d] = std::min(lo[d], x[i][d]);
+              hi[d] = std::max(hi[d], x[i][d]);
+            }
+#pragma omp critical(sphcast_cell_list_box)
         for (int d = 0; d < dim; ++d)
           {
-            lower[d] = std::min(lower[d], p[d]);
-            upper[d] = std::max(upper[d], p[d]);
+            lower[d] = std::min(lower[d], lo[d]);
+            upper[d] = std::max(upper[d], hi[d]);
           }
+      }
       std::size_t total = 1;
       for (int d = 0; d < dim; ++d)
         {

@@ -16,19 +16,6 @@ namespace sphcast
     {
       constexpr std::size_t n_material_indices = 256;
 
-      /// Threads for a per-particle loop over @p n particles: at most
-      /// @p n_threads (0: omp_get_max_threads()), one per 2048 particles.
-      /// A small scene runs serially: the fork and barrier of a parallel
-      /// region cost more than these loops there.
-      int
-      team_size(const unsigned int n_threads, const std::size_t n)
-      {
-        const std::size_t max_threads =
-          n_threads > 0 ? n_threads : omp_get_max_threads();
-        return static_cast<int>(
-          std::max<std::size_t>(1, std::min(max_threads, n / 2048)));
-      }
-
       double
       feeding_end_temperature(const HeatSettings &s)
       {
@@ -91,6 +78,18 @@ namespace sphcast
           "thermal solver: heat-transfer coefficient must be positive");
       wall_types[material] = type;
       wall_htc[material]   = htc;
+    }
+
+
+
+    template <int dim>
+    int
+    ThermalSolver<dim>::team_size(const std::size_t n) const
+    {
+      const std::size_t max_threads =
+        n_threads > 0 ? n_threads : omp_get_max_threads();
+      return static_cast<int>(
+        std::max<std::size_t>(1, std::min(max_threads, n / 2048)));
     }
 
 
@@ -257,7 +256,7 @@ namespace sphcast
       want_gradient.assign(track ? n : 0, 0);
       outputs.reserve_ids(particles.next_id);
 
-      const int team = team_size(n_threads, n);
+      const int team = team_size(n);
 #pragma omp parallel for num_threads(team) if (team > 1) schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         {
@@ -314,7 +313,7 @@ namespace sphcast
       const double     t     = current_time;
       constexpr double nan   = std::numeric_limits<double>::quiet_NaN();
 
-      const int team = team_size(n_threads, n);
+      const int team = team_size(n);
 #pragma omp parallel for num_threads(team) if (team > 1) schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         {
@@ -384,8 +383,15 @@ namespace sphcast
     double
     ThermalSolver<dim>::time_step_limit(const Particles<dim> &particles) const
     {
-      double alpha_max = 0.;
-      for (std::size_t i = 0; i < particles.n_particles(); ++i)
+      double               alpha_max = 0.;
+      const std::ptrdiff_t n         = particles.n_particles();
+      const int            team      = team_size(n);
+      // Every explicit step asks for it: in parallel (a maximum does not
+      // depend on the order).
+#pragma omp parallel for num_threads(team) if (team > 1) schedule(static) \
+  reduction(max                                                           \
+            : alpha_max)
+      for (std::ptrdiff_t i = 0; i < n; ++i)
         {
           if (role(particles, i) != ThermalRole::active)
             continue;

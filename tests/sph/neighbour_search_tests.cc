@@ -284,3 +284,26 @@ TEST(CellList, CellsNearGroupHoldEveryNeighbour)
   check_cells_near_group<3>({false, false, false});
   check_cells_near_group<3>({true, false, true});
 }
+
+// The grouped build on two threads (the points' cells found in parallel,
+// the bounding box merged from the threads' boxes) gives the list of one
+// thread: the same order, the same group ranges, the same cells.
+TEST(CellList, TwoThreadsBuildTheListOfOne)
+{
+  const double L = 1.0, radius = 0.073;
+  const auto   x        = random_points<3>(20000, L, 7);
+  const auto   group_of = [&](const std::size_t i) { return x[i][2] < 0.3; };
+  CellList<3>  one, two;
+  one.build(x, radius, 2, group_of, 1);
+  two.build(x, radius, 2, group_of, 2);
+  ASSERT_GT(one.n_cells(), 1000u);
+  EXPECT_EQ(one.n_cells(), two.n_cells());
+  EXPECT_EQ(one.sorted_indices(), two.sorted_indices());
+  for (unsigned g = 0; g < 2; ++g)
+    EXPECT_EQ(one.group_range(g), two.group_range(g));
+  // Both groups hold points: the ranges are not trivially equal.
+  EXPECT_GT(one.group_range(0).second, one.group_range(0).first);
+  EXPECT_GT(one.group_range(1).second, one.group_range(1).first);
+  for (std::size_t i = 0; i < x.size(); i += 97)
+    EXPECT_EQ(one.cell_of(i), two.cell_of(i));
+}

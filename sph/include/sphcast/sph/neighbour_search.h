@@ -73,28 +73,38 @@ namespace sphcast
 
       /**
        * As build(x, cell_size), with point i in group `group_of(i)`, a value
-       * in [0, @p n_groups).
+       * in [0, @p n_groups). The points' cells are found on @p n_threads
+       * OpenMP threads (`group_of` must be safe to call from several); the
+       * list is the same for any thread count.
        */
       template <class GroupOf>
       void
       build(const std::vector<Vec<dim>> &x,
             const double                 cell_size,
             const unsigned int           n_groups,
-            const GroupOf               &group_of)
+            const GroupOf               &group_of,
+            const unsigned int           n_threads = 1)
       {
-        const std::size_t total = make_grid(x, cell_size);
+        const std::size_t total = make_grid(x, cell_size, n_threads);
         groups                  = n_groups;
         cells_per_group         = total;
         cell_start.assign(n_groups * total + 1, 0);
         cell_of_point.resize(x.size());
-        for (std::size_t i = 0; i < x.size(); ++i)
+        const std::ptrdiff_t n_points = x.size();
+        // Finding a point's cell is most of the build: it runs in parallel;
+        // the counts and the scatter stay serial (one pass each, in point
+        // order, so that the list does not depend on the threads).
+#pragma omp parallel for num_threads(n_threads) if (n_threads > 1) \
+  schedule(static)
+        for (std::ptrdiff_t i = 0; i < n_points; ++i)
           {
             const std::size_t g = group_of(i);
             assert(g < n_groups);
-            const std::size_t c = g * total + cell_index(x[i]);
-            cell_of_point[i]    = static_cast<std::uint32_t>(c);
-            ++cell_start[c + 1];
+            cell_of_point[i] =
+              static_cast<std::uint32_t>(g * total + cell_index(x[i]));
           }
+        for (const std::uint32_t c : cell_of_point)
+          ++cell_start[c + 1];
         finish_sort();
       }
 
@@ -268,7 +278,9 @@ namespace sphcast
 
       /// Set up the grid for @p x; returns the number of cells.
       std::size_t
-      make_grid(const std::vector<Vec<dim>> &x, double cell_size);
+      make_grid(const std::vector<Vec<dim>> &x,
+                double                       cell_size,
+                unsigned int                 n_threads = 1);
 
       /// Prefix sum of the counts in cell_start and stable scatter into
       /// `sorted`, by the keys in cell_of_point.

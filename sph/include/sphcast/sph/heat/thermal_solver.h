@@ -83,6 +83,13 @@ namespace sphcast
         conduction.set_n_threads(n);
       }
 
+      /// Threads for a per-particle loop over @p n particles: at most those
+      /// of set_n_threads(), one per 2048 particles (a small scene runs
+      /// serially: the fork and barrier of a parallel region cost more than
+      /// such a loop there).
+      int
+      team_size(std::size_t n) const;
+
       /// The enthalpy model of particle @p i.
       const EnthalpyModel &
       model(const Particles<dim> &particles, std::size_t i) const;
