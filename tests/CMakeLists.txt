@@ -10,7 +10,7 @@ include(GoogleTest)
 set(SPHCAST_REGRESSION_sphcast_sph_tests
   "FlowChannel.*:FlowDamBreak.*:FlowScene.ClosedTankEnergyNeverGrows:FlowScene.HydrostaticColumn2D*:"
   "FlowScene.WallContactMonaghan1994KeepsMeltOffTheFirstWallRow:FlowSolidification.*:"
-  "FreeSurfaceHistory.TwoFrontsMeetWhereAndWhenTheyCollide:"
+  "FreeSurfaceHistory.TwoFrontsMeetWhereAndWhenTheyCollide:FreeSurfaceHistory.ColderFrontKeepsItsStateAtTheMeeting:"
   "FlowVariableSmoothing.ClosedTankEnergyNeverGrows:FlowVariableSmoothing.MomentumConservedInAPeriodicBox:"
   "GeometrySurface.FillFractionAndProbeArrival:GeometrySurface.InletFilledCavityReachesFullFrozenMeltCounts:"
   "GeometrySurface.PouredCavityAtRestHoldsItsSitesByDefault:GeometrySurface.PouredMeltKeepsItsVolumeByDefault:"
