@@ -28,7 +28,12 @@ namespace sphcast
     // the melt has not reached, or deep inside a wall, they cost a load. The
     // sums are the Shepard average of Adami, Hu & Adams (2012), eqs. (22),
     // (27): kernel, pressure, density times distance, velocity; with the
-    // hydrostatic correction for gravity and wall acceleration.
+    // hydrostatic correction for gravity and wall acceleration. The boundary
+    // particles go to the threads in chunks of 1 024 dealt in turn: the
+    // wetted walls, which do all the work, lie in a few runs of the cell
+    // order (a tank's floor comes first), so two contiguous halves leave one
+    // thread waiting for the other. Each particle writes only its own
+    // fields: the result does not depend on the schedule.
     template <int dim>
     template <class Kernel, class Wall>
     void
@@ -40,11 +45,6 @@ namespace sphcast
                         b_end   = cells.group_range(1).second;
       if constexpr (Wall::extrapolates)
         cells.mark_cells_near_group(fluid_cell_group, cells_near_fluid);
-        // Chunks dealt to the threads in turn: the wetted walls, which do all
-        // the work, lie in a few runs of the cell order (a tank's floor comes
-        // first), so two contiguous halves leave one thread waiting for the
-        // other. Each particle writes only its own fields: the result does not
-        // depend on the schedule.
 #pragma omp parallel for num_threads(n_threads) schedule(static, 1024)
       for (std::size_t k = b_begin; k < b_end; ++k)
         {

@@ -118,6 +118,10 @@ namespace
       fs_lo = std::min(fs_lo, r.meeting_solid_fraction);
       fs_hi = std::max(fs_hi, r.meeting_solid_fraction);
       n_facing += r.normal[0] * facing_x > 0.;
+      // Each record's pair (T, f_s) is one state of the lever rule.
+      EXPECT_NEAR(r.meeting_solid_fraction,
+                  lever_rule(r.meeting_temperature),
+                  1e-9);
     }
 
     void
@@ -266,11 +270,11 @@ TEST(FreeSurfaceHistory, TwoFrontsMeetWhereAndWhenTheyCollide)
   const Collision c  = collide(T0, T0);
   for (const FrontRecord *f : {&c.left, &c.right})
     {
-      // Each front over the channel's height (8 rows), facing the other
-      // (but for the rows along the channel's walls, whose support the
-      // walls fill: their normal may point anywhere).
+      // Each front over the channel's height (8 rows), its 6 inner rows
+      // facing the other (the rows along the channel's walls, whose support
+      // the walls fill, have a normal that may point anywhere).
       EXPECT_GE(f->n, 8u);
-      EXPECT_GE(4 * f->n_facing, 3 * f->n);
+      EXPECT_GE(f->n_facing, 6u);
       // Recorded once the fronts have closed the kernel support between
       // them, about 2h at the speed they approach, where they touched.
       const double h = 1.3 * dp, t_close = 2. * h / (0.6 + 0.3);
@@ -292,11 +296,14 @@ TEST(FreeSurfaceHistory, TwoFrontsMeetWhereAndWhenTheyCollide)
 // the indicator must keep each front's own state at the meeting, so that
 // the colder front is the one a user finds. The same collision with the
 // left block at 590 K (f_s = 0.18) and the right at 540 K (f_s = 0.75).
-// The two touch for about 1 ms before the meeting is recorded; across
-// k = 1 W/(m K) and 50 K that moves a front particle's temperature by
-// about k dT t/(rho c dp^2) = 0.2 K, less in the mushy zone (its latent
-// heat): each front must keep its temperature within 1 K and its solid
-// fraction by the lever rule at the temperature it recorded.
+// Heat flows between the fronts once they are within 2h, about 2 ms before
+// the meeting is recorded; across k = 1 W/(m K) and 50 K that moves a front
+// particle's temperature by about k dT t/(rho c dp^2) = 0.4 K, less in the
+// mushy zone (its latent heat): each front must keep its own temperature
+// within 1 K, and each record's solid fraction must be the lever rule's at
+// its temperature (FrontRecord::add). The temperatures change too little
+// here to tell the state at the meeting from that at the end of the run;
+// the meeting's time and place are the other test's.
 TEST(FreeSurfaceHistory, ColderFrontKeepsItsStateAtTheMeeting)
 {
   const double    T_warm = 590., T_cold = 540.;
@@ -307,10 +314,4 @@ TEST(FreeSurfaceHistory, ColderFrontKeepsItsStateAtTheMeeting)
   EXPECT_LT(c.left.T_hi, T_warm + 1e-9);
   EXPECT_GT(c.right.T_lo, T_cold - 1e-9);
   EXPECT_LT(c.right.T_hi, T_cold + 1.);
-  EXPECT_NEAR(c.left.fs_lo, lever_rule(c.left.T_hi), 1e-9);
-  EXPECT_NEAR(c.left.fs_hi, lever_rule(c.left.T_lo), 1e-9);
-  EXPECT_NEAR(c.right.fs_lo, lever_rule(c.right.T_hi), 1e-9);
-  EXPECT_NEAR(c.right.fs_hi, lever_rule(c.right.T_lo), 1e-9);
-  // The coldest meeting is the cold front's, well apart from the warm one.
-  EXPECT_LT(c.right.T_hi + 40., c.left.T_lo);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <random>
 #include <set>
 #include <sphcast/sph/neighbour_search.h>
@@ -293,7 +294,16 @@ TEST(CellList, TwoThreadsBuildTheListOfOne)
   const double L = 1.0, radius = 0.073;
   const auto   x        = random_points<3>(20000, L, 7);
   const auto   group_of = [&](const std::size_t i) { return x[i][2] < 0.3; };
-  CellList<3>  one, two;
+  // The test means something only where two threads run.
+  int team = 0;
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    team = omp_get_num_threads();
+  }
+  if (team != 2)
+    GTEST_SKIP() << "OpenMP gives " << team << " thread(s) here";
+  CellList<3> one, two;
   one.build(x, radius, 2, group_of, 1);
   two.build(x, radius, 2, group_of, 2);
   ASSERT_GT(one.n_cells(), 1000u);

@@ -74,8 +74,8 @@ namespace sphcast
       /**
        * As build(x, cell_size), with point i in group `group_of(i)`, a value
        * in [0, @p n_groups). The points' cells are found on @p n_threads
-       * OpenMP threads (`group_of` must be safe to call from several); the
-       * list is the same for any thread count.
+       * OpenMP threads (0 and 1: serially; `group_of` must be safe to call
+       * from several); the list is the same for any thread count.
        */
       template <class GroupOf>
       void
