@@ -195,8 +195,16 @@ namespace sphcast
       J.row_scale.assign(n, 0.);
       J.preconditioner.assign(n, 1.);
 
-      const auto set_state = [&](const std::vector<double> &HH) {
-        for (std::size_t i = 0; i < n; ++i)
+      // The per-particle passes below (T(H), the residual, dT/dH, the kink
+      // clamp) write only their own particle's entries and reduce by a
+      // maximum at most: in parallel, with results that do not depend on
+      // the threads. The inverse T(H) of each is most of a Newton
+      // iteration's serial work.
+      const std::ptrdiff_t n_loop    = n;
+      const int            team      = team_size(n);
+      const auto           set_state = [&](const std::vector<double> &HH) {
+#pragma omp parallel for num_threads(team) if (team > 1) schedule(static)
+        for (std::ptrdiff_t i = 0; i < n_loop; ++i)
           if (role(particles, i) == ThermalRole::active)
             {
               const ThermalState s     = model(particles, i).state(HH[i]);
@@ -222,7 +230,10 @@ namespace sphcast
           if (extra)
             extra(particles, external_diagonal);
           double norm = 0.;
-          for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel for num_threads(team) if (team > 1) schedule(static) \
+  reduction(max                                                           \
+            : norm)
+          for (std::ptrdiff_t i = 0; i < n_loop; ++i)
             {
               if (roles[i] != ThermalRole::active)
                 {
@@ -275,7 +286,8 @@ namespace sphcast
           // converge linearly, at a rate near 0.85.
           conduction.conductance_graph(
             particles, cells, roles, conductivity, wall_htc, graph);
-          for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel for num_threads(team) if (team > 1) schedule(static)
+          for (std::ptrdiff_t i = 0; i < n_loop; ++i)
             {
               if (roles[i] != ThermalRole::active)
                 {
@@ -314,7 +326,8 @@ namespace sphcast
           // used is wrong, and particles that jumped back and forth across
           // the Scheil plateau's end kept Newton from converging (a sixth
           // of the steps of the main case at a tolerance of 2 K).
-          for (std::size_t i = 0; i < n; ++i)
+#pragma omp parallel for num_threads(team) if (team > 1) schedule(static)
+          for (std::ptrdiff_t i = 0; i < n_loop; ++i)
             if (roles[i] == ThermalRole::active && delta[i] != 0.)
               {
                 const EnthalpyModel &m = model(particles, i);
