@@ -209,6 +209,12 @@ namespace sphcast
             list.clear();
         }
       std::vector<int> thread_groups(collect ? 2 * n_team : 0);
+      // The pair loop's chunks (below) and where each begins in its
+      // thread's list of coupled pairs: the lists are merged chunk by chunk,
+      // into the order of one thread.
+      constexpr std::size_t    chunk    = 256;
+      const std::size_t        n_chunks = (n + chunk - 1) / chunk;
+      std::vector<std::size_t> chunk_begin(collect ? n_chunks : 0);
 
       // Group ends in sorted order: each pair once means the later
       // neighbours of i's own group plus every neighbour in later groups.
@@ -245,9 +251,18 @@ namespace sphcast
               m[k++] -= c * r_ij[d] * r_ij[e];
         };
 
-#pragma omp for schedule(static)
+        // Chunks dealt to the threads in turn (OpenMP's static schedule
+        // with a chunk size: chunk c to thread c mod team, each thread's in
+        // increasing order): the melt comes first in the cell order and the
+        // coupled walls, which cost nothing here, after it, so two halves
+        // gave one thread all the melt. A static schedule keeps each
+        // thread's pairs, and so the sums, the same from run to run for a
+        // given thread count.
+#pragma omp for schedule(static, chunk)
         for (std::size_t k = 0; k < n; ++k)
           {
+            if (collect && k % chunk == 0)
+              chunk_begin[k / chunk] = pairs->size();
             const std::size_t i      = sorted[k];
             const ThermalRole role_i = role[i];
             if (role_i == ThermalRole::adiabatic)
@@ -414,10 +429,17 @@ namespace sphcast
               "heat conduction: coupled walls must lie in a later cell-list "
               "group than the fluid (the simulation's grouping) for their "
               "pairs to be handed over");
-          for (const auto &list : thread_pairs)
-            coupled_pairs->insert(coupled_pairs->end(),
-                                  list.begin(),
-                                  list.end());
+          for (std::size_t c = 0; c < n_chunks; ++c)
+            {
+              const auto       &list  = thread_pairs[c % n_team];
+              const std::size_t begin = chunk_begin[c],
+                                end   = c + n_team < n_chunks ?
+                                          chunk_begin[c + n_team] :
+                                          list.size();
+              coupled_pairs->insert(coupled_pairs->end(),
+                                    list.begin() + begin,
+                                    list.begin() + end);
+            }
         }
       if (!any_htc)
         return;

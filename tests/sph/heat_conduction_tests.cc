@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <gtest/gtest.h>
 #include <limits>
+#include <openmp_team.h>
 #include <sphcast/sph/heat/heat_conduction_cleary1999.h>
 #include <sphcast/sph/heat/thermal_solver.h>
 #include <sphcast/sph/physics_module.h>
@@ -295,4 +296,62 @@ TEST(HeatConductionCoupledWalls, HandsOverEveryFluidWallPairOnce)
   // comes first, so it refuses.
   box.cells.build(p.position, 2. * box.h);
   EXPECT_THROW(rates_with(ThermalWallType::coupled, 1), std::logic_error);
+}
+
+
+
+// The conduction pass on two threads (each thread its own accumulator,
+// chunks of the cell order dealt in turn) gives the rates of one thread to
+// round-off, and conserves energy as exactly: a box of melt in conducting
+// walls, the melt first in the cell order as in a run (group 0), with a
+// temperature field that varies on the scale of a few particles.
+TEST(HeatConductionThreads, TwoThreadsGiveTheRatesOfOne)
+{
+  const int team = sphcast::testing::openmp_team_of(2);
+  if (team != 2)
+    GTEST_SKIP() << "OpenMP gives " << team << " thread(s) here";
+  Box<2>       box(0.05, 90, 2500.);
+  HeatSettings s = slab_settings(400., 300.);
+  s.wall.type    = ThermalWallType::adiabatic;
+  auto &p        = box.particles;
+  box.cells.build(
+    p.position,
+    2. * box.h,
+    2,
+    [&](const std::size_t i) {
+      return p.kind[i] == ParticleKind::fluid ? 0 : 1;
+    },
+    1);
+  std::vector<double> rates[2];
+  for (const unsigned int n_threads : {1u, 2u})
+    {
+      ThermalSolver<2> solver(s, box.h);
+      solver.set_n_threads(n_threads);
+      solver.set_wall_type(1, ThermalWallType::conducting, 0.);
+      solver.set_material(1, EnthalpyModel(s.melt));
+      solver.initialise(p);
+      for (std::size_t i = 0; i < p.n_particles(); ++i)
+        {
+          const auto &x = p.position[i];
+          solver.set_temperature(
+            p, i, 400. + 50. * std::sin(300. * x[0]) * std::cos(170. * x[1]));
+        }
+      solver.compute_rates(p, box.cells);
+      rates[n_threads - 1] = p.enthalpy_rate;
+    }
+  ASSERT_GT(p.n_particles(), 2u * 2048u); // a team of two
+  double scale = 0., worst = 0., net[2] = {0., 0.}, gross = 0.;
+  for (std::size_t i = 0; i < p.n_particles(); ++i)
+    {
+      scale = std::max(scale, std::abs(rates[0][i]));
+      worst = std::max(worst, std::abs(rates[1][i] - rates[0][i]));
+      for (int t = 0; t < 2; ++t)
+        net[t] += p.mass[i] * rates[t][i];
+      gross += p.mass[i] * std::abs(rates[0][i]);
+    }
+  ASSERT_GT(scale, 0.);
+  EXPECT_LT(worst, 1e-12 * scale);
+  // Adiabatic box, conducting walls included: the heat only moves.
+  EXPECT_LT(std::abs(net[0]), 1e-12 * gross);
+  EXPECT_LT(std::abs(net[1]), 1e-12 * gross);
 }

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <gtest/gtest.h>
-#include <omp.h>
+#include <openmp_team.h>
 #include <random>
 #include <set>
 #include <sphcast/sph/neighbour_search.h>
@@ -294,13 +294,7 @@ TEST(CellList, TwoThreadsBuildTheListOfOne)
   const double L = 1.0, radius = 0.073;
   const auto   x        = random_points<3>(20000, L, 7);
   const auto   group_of = [&](const std::size_t i) { return x[i][2] < 0.3; };
-  // The test means something only where two threads run.
-  int team = 0;
-#pragma omp parallel num_threads(2)
-  {
-#pragma omp single
-    team = omp_get_num_threads();
-  }
+  const int    team     = sphcast::testing::openmp_team_of(2);
   if (team != 2)
     GTEST_SKIP() << "OpenMP gives " << team << " thread(s) here";
   CellList<3> one, two;
