@@ -102,6 +102,18 @@ namespace sphcast
 
 
     template <int dim>
+    unsigned int
+    HeatConductionCleary1999<dim>::team_size(const std::size_t n) const
+    {
+      const std::size_t max_threads =
+        n_threads > 0 ? n_threads : omp_get_max_threads();
+      return static_cast<unsigned int>(std::max<std::size_t>(
+        1, std::min(max_threads, n / min_particles_per_thread)));
+    }
+
+
+
+    template <int dim>
     void
     HeatConductionCleary1999<dim>::compute(
       const Particles<dim>              &particles,
@@ -192,12 +204,8 @@ namespace sphcast
       // particle the moments of the corrected gradient when wanted: b
       // (dim) and the upper triangle of M (dim (dim + 1)/2).
       constexpr std::size_t n_moments = dim + dim * (dim + 1) / 2;
-      const std::size_t     block = n * (2 + (any_gradient ? n_moments : 0));
-      const unsigned int    max_threads =
-        n_threads > 0 ? n_threads : omp_get_max_threads();
-      const unsigned int n_team =
-        static_cast<unsigned int>(std::max<std::size_t>(
-          1, std::min<std::size_t>(max_threads, n / min_particles_per_thread)));
+      const std::size_t     block  = n * (2 + (any_gradient ? n_moments : 0));
+      const unsigned int    n_team = team_size(n);
       // Each thread zeroes its own block in the parallel region below.
       thread_sums.resize(n_team * block);
       const bool collect = coupled_pairs != nullptr;

@@ -1,7 +1,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <omp.h>
 #include <sphcast/sph/heat/thermal_solver.h>
 #include <sphcast/sph/solidification/solidification_coherency.h>
 #include <sphcast/sph/solidification/solidification_viscosity_krieger1959.h>
@@ -86,10 +85,7 @@ namespace sphcast
     int
     ThermalSolver<dim>::team_size(const std::size_t n) const
     {
-      const std::size_t max_threads =
-        n_threads > 0 ? n_threads : omp_get_max_threads();
-      return static_cast<int>(
-        std::max<std::size_t>(1, std::min(max_threads, n / 2048)));
+      return static_cast<int>(conduction.team_size(n));
     }
 
 

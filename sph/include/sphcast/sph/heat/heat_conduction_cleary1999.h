@@ -235,6 +235,11 @@ namespace sphcast
         n_threads = n;
       }
 
+      /// Threads for a pass over @p n particles: those of set_n_threads(),
+      /// fewer below 2048 particles per thread, at least one.
+      unsigned int
+      team_size(std::size_t n) const;
+
       /// Kernel support radius 2h [m]: the neighbour-search radius.
       double
       support_radius() const

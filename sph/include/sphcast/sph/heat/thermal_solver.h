@@ -83,10 +83,8 @@ namespace sphcast
         conduction.set_n_threads(n);
       }
 
-      /// Threads for a per-particle loop over @p n particles: at most those
-      /// of set_n_threads(), one per 2048 particles (a small scene runs
-      /// serially: the fork and barrier of a parallel region cost more than
-      /// such a loop there).
+      /// Threads for a per-particle loop over @p n particles, by the rule of
+      /// the conduction pass (HeatConductionCleary1999::team_size()).
       int
       team_size(std::size_t n) const;
 
